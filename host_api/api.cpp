@@ -1,6 +1,7 @@
 // The only extern "C" translation unit: argument checks, the context, and the mapping of the
 // C ABI onto the C++ core. Every function clears the context message, does its work on fresh
 // objects, and swaps them in only on success, so a failing call leaves the context as it was.
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 
 #include "io_exodus/exodus_io.h"
 #include "stc/geom/mesh_check.h"
+#include "stc/geom/quality.h"
 #include "stc/geom/smooth.h"
 #include "stc/core/status.h"
 #include "stc/dual/sheet_diagram.h"
@@ -331,6 +333,11 @@ Status collect_boundary(const stc::Stc& s, size_t num_nodes, Boundary& b, stc::D
   return Status::ok;
 }
 
+// Size of stc_write_options up to and including title, the struct's first version.
+constexpr size_t kWriteOptionsV1 = offsetof(stc_write_options, quality_variables);
+static_assert(kWriteOptionsV1 == sizeof(size_t) + 4 * sizeof(int) + sizeof(const char*),
+              "the fields of the first stc_write_options must keep their layout");
+
 Status write_current(stc_context* ctx, const char* path, const stc_write_options& o) {
   stc::Diag& d = ctx->diag;
   stc::Alloc& a = ctx->alloc;
@@ -361,14 +368,17 @@ Status write_current(stc_context* ctx, const char* path, const stc_write_options
     w.num_boundary_nodes = b.nodes.size();
   }
 
-  // Element variables: the dual ids (1-based) so a viewer colours sheets and chords.
+  // Element variables: the dual ids (1-based) so a viewer colours sheets and chords, then the
+  // scaled Jacobian of each hex (stc/geom/quality.h, the figure stc check reports).
   static const char* const kVarNames[6] = {"sheet_1", "sheet_2", "sheet_3",
                                            "chord_1", "chord_2", "chord_3"};
+  const size_t nh = m.hexes.size();
   stc::Vec<double> values(a);
-  stc::exo::ElemVar vars[6];
+  stc::Vec<double> sj(a);
+  stc::exo::ElemVar vars[7];
+  size_t nv = 0;
   if (o.dual_variables && ctx->dual) {
     const stc::DualIndex& du = ctx->dual->dual;
-    const size_t nh = m.hexes.size();
     if (!values.resize(6 * nh)) return d.fail(Status::out_of_memory, "out of memory");
     for (size_t h = 0; h < nh; ++h)
       for (int k = 0; k < 3; ++k) {
@@ -376,16 +386,34 @@ Status write_current(stc_context* ctx, const char* path, const stc_write_options
         values[(3 + k) * nh + h] = (double)du.hex_chord[3 * h + k].idx() + 1;
       }
     for (int k = 0; k < 6; ++k) {
-      vars[k].name = kVarNames[k];
-      vars[k].values = values.data() + k * nh;
+      vars[nv].name = kVarNames[k];
+      vars[nv].values = values.data() + k * nh;
+      ++nv;
     }
+  }
+  if (o.quality_variables && nh) {
+    STC_TRY(stc::geom::hex_scaled_jacobians(m, sj, d));
+    vars[nv].name = "scaled_jacobian";
+    vars[nv].values = sj.data();
+    ++nv;
+  }
+  if (nv) {
     w.elem_vars = vars;
-    w.num_elem_vars = 6;
+    w.num_elem_vars = nv;
   }
 
   // Info records: what the file holds, in words an analyst can read in ncdump.
-  char lines[6][81];
-  const char* info[6];
+  const size_t sheets = ctx->dual ? ctx->dual->dual.sheet_euler.size() : 0;
+  const size_t chords = ctx->dual ? ctx->dual->dual.chord_flags.size() : 0;
+  const stc_weave_report* wr = o.summary_info ? o.weave_report : nullptr;
+  if (wr && (wr->hexes != nh || wr->sheets != sheets || wr->chords != chords))
+    return d.fail(Status::invalid_argument,
+                  "%s: not written: stc_write_options.weave_report describes %zu hexes, %zu "
+                  "sheets and %zu chords but the current mesh has %zu hexes, %zu sheets and %zu "
+                  "chords: it is not the report of the weave that made this mesh",
+                  path, wr->hexes, wr->sheets, wr->chords, nh, sheets, chords);
+  char lines[10][81];
+  const char* info[10];
   size_t ni = 0;
   snprintf(lines[ni++], 81, "written by stc %s", STC_VERSION_STRING);
   snprintf(lines[ni++], 81, "hexes %zu, nodes %zu, quads %zu", m.hexes.size(), m.xyz.size(),
@@ -394,6 +422,25 @@ Status write_current(stc_context* ctx, const char* path, const stc_write_options
     const stc::DualIndex& du = ctx->dual->dual;
     snprintf(lines[ni++], 81, "sheets %zu, chords %zu, loops %zu", du.sheet_euler.size(),
              du.chord_flags.size(), du.loop_sheet.size());
+  }
+  if (o.summary_info) {
+    // One fact per line, "stc: <what> <value>", so that a reader can parse them.
+    snprintf(lines[ni++], 81, "stc: hexes %zu", nh);
+    snprintf(lines[ni++], 81, "stc: sheets %zu", sheets);
+    snprintf(lines[ni++], 81, "stc: chords %zu", chords);
+    if (wr) {
+      // Weaving forms wedges but neither resolves them nor removes degree-2 2-cells, and the
+      // woven mesh's boundary is the input surface, node for node.
+      snprintf(lines[ni++], 81, "stc: wedges formed %zu", wr->wedges_formed);
+      snprintf(lines[ni++], 81, "stc: wedges resolved 0");
+      snprintf(lines[ni++], 81, "stc: degree-2 2-cells removed 0");
+      snprintf(lines[ni++], 81, "stc: surface changed no");
+    } else {
+      snprintf(lines[ni++], 81, "stc: wedges formed unknown");
+      snprintf(lines[ni++], 81, "stc: wedges resolved unknown");
+      snprintf(lines[ni++], 81, "stc: degree-2 2-cells removed unknown");
+      snprintf(lines[ni++], 81, "stc: surface changed unknown");
+    }
   }
   for (size_t i = 0; i < ni; ++i) info[i] = lines[i];
   w.info = info;
@@ -601,9 +648,16 @@ stc_status stc_write_exodus(stc_context* ctx, const char* path, const stc_write_
   memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
   if (options) {
-    if (options->struct_size < sizeof(stc_write_options))
-      return fail(ctx, Status::invalid_argument, "stc_write_options.struct_size is too small");
-    o = *options;
+    // The first version of the struct ended at title; fields added after it are taken only
+    // when the caller's struct_size covers them (zero otherwise).
+    if (options->struct_size < kWriteOptionsV1) {
+      ctx->diag.fail(Status::invalid_argument,
+                     "stc_write_options.struct_size is too small (%zu; at least %zu)",
+                     options->struct_size, kWriteOptionsV1);
+      return finish(ctx, Status::invalid_argument);
+    }
+    memcpy(&o, options, options->struct_size < sizeof o ? options->struct_size : sizeof o);
+    o.struct_size = sizeof o;
   }
   if (!has_mesh(ctx)) return fail(ctx, Status::no_mesh, "no mesh loaded: nothing to write");
   return finish(ctx, write_current(ctx, path, o));
@@ -952,6 +1006,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   wo.progress_user = &bridge;
   wo.max_steps = o.max_steps;
   wo.max_hexes = o.max_hexes;
+  wo.max_seconds = o.max_seconds;
   wo.allow_wedges = o.allow_wedges != 0;
   wo.validate_each_step = o.validate_each_step != 0;
 

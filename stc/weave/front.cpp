@@ -4,6 +4,8 @@
 #include "stc/weave/front.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "stc/core/hex_table.h"
 
@@ -41,6 +43,8 @@ const char* op_name(OpKind k) {
     case OpKind::close5: return "close5";
     case OpKind::pillow: return "pillow";
     case OpKind::collapse: return "collapse";
+    case OpKind::wedge_glue: return "wedge glue";
+    case OpKind::layer: return "layer";
   }
   return "?";
 }
@@ -56,19 +60,22 @@ const char* refusal_name(Refusal r) {
     case Refusal::surface_merge: return "surface nodes merged";
     case Refusal::merge_conflict: return "merge conflict";
     case Refusal::surface_chord: return "chord without hexes";
+    case Refusal::face_exists: return "face exists";
+    case Refusal::shared_hex: return "corners of one hex";
   }
   return "?";
 }
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), wedges_(a) {}
+      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a), free_hex_refs_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
       !nodes_.copy_from(o.nodes_) || !xyz_.copy_from(o.xyz_) || !edges_.copy_from(o.edges_) ||
       !free_edges_.copy_from(o.free_edges_) || !touched_.copy_from(o.touched_) ||
-      !wedges_.copy_from(o.wedges_))
+      !wedges_.copy_from(o.wedges_) || !hex_corners_.copy_from(o.hex_corners_) ||
+      !hex_refs_.copy_from(o.hex_refs_) || !free_hex_refs_.copy_from(o.free_hex_refs_))
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
   live_quads_ = o.live_quads_;
@@ -107,11 +114,14 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   free_edges_.clear();
   touched_.clear();
   wedges_.clear();
+  hex_corners_.clear();
+  hex_refs_.clear();
+  free_hex_refs_.clear();
   stats_ = FrontStats{};
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
   for (uint32_t v = 0; v < first_new_node; ++v) {
-    nodes_[NodeId(v)] = FrontNode{kNoDart, kNone, v, 0};
+    nodes_[NodeId(v)] = FrontNode{kNoDart, kNone, v, kNone, 0};
     xyz_[NodeId(v)] = v < m.xyz.size() ? m.xyz[NodeId(v)] : Vec3{0, 0, 0};
   }
   // Position of a surface quad in `quads` (ascending) by binary search.
@@ -293,22 +303,16 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
       back_hex[nb++] = h;
     }
   }
+  // How many covered faces hold each hex edge (from the table: an edge is on two faces): two
+  // means the edge leaves the front, one that it stays with one more hex, none that it is new.
+  int held[12];
+  for (int e = 0; e < 12; ++e)
+    held[e] = (hp.cover[hex::kEdgeFaces[e][0]] >= 0) + (hp.cover[hex::kEdgeFaces[e][1]] >= 0);
   for (int e = 0; e < 12; ++e) {
     const int a = ec(e, 0), b = ec(e, 1);
     if (hp.fresh[a] || hp.fresh[b]) continue;
-    const NodeId u = hp.c[a], v = hp.c[b];
-    // Covered quads holding this edge: two means the edge leaves the front.
-    int held = 0;
-    for (int f = 0; f < 6; ++f) {
-      if (hp.cover[f] < 0) continue;
-      const FrontQuad& q = quads_[FrontQuadId(uint32_t(hp.cover[f]))];
-      for (int i = 0; i < 4; ++i) {
-        const NodeId x = q.n[i], y = q.n[(i + 1) & 3];
-        if ((x == u && y == v) || (x == v && y == u)) ++held;
-      }
-    }
-    const FrontEdgeId r = edge(u, v);
-    if (held == 0) {
+    const FrontEdgeId r = edge(hp.c[a], hp.c[b]);
+    if (held[e] == 0) {
       if (r.valid()) {
         fx.refusal = Refusal::edge_exists;
         return;
@@ -321,7 +325,7 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
     }
     const FrontEdge& er = edges_[r];
     const int after = int(er.hexes) + 1;
-    if (held >= 2) {
+    if (held[e] == 2) {
       const int need = (er.flags & kEdgeSurface) ? 1 : min_interior_degree_;
       if (after < need) {
         fx.refusal = Refusal::low_degree;
@@ -331,6 +335,23 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
       fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(after - int(er.target)));
     } else if (after > int(er.target)) {
       fx.overshoot = static_cast<int16_t>(fx.overshoot + (after - int(er.target)));
+    }
+  }
+  // A new face whose four edges all exist (old nodes, old edges) must not repeat a hex side
+  // that is not on the front; a face with a new edge cannot exist yet.
+  for (int f = 0; f < 6; ++f) {
+    if (hp.cover[f] >= 0) continue;
+    bool all_old = true;
+    for (int k = 0; k < 4; ++k) {
+      const int e = hex::kFaceEdges[f][k];
+      all_old &= held[e] > 0 && !hp.fresh[ec(e, 0)] && !hp.fresh[ec(e, 1)];
+    }
+    if (!all_old) continue;
+    const uint8_t* fc = hex::kFaceCorners[f];
+    const NodeId c4[4] = {hp.c[fc[0]], hp.c[fc[1]], hp.c[fc[2]], hp.c[fc[3]]};
+    if (interior_face_exists(c4)) {
+      fx.refusal = Refusal::face_exists;
+      return;
     }
   }
 }
@@ -499,8 +520,12 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
 // nodes, no merged nodes joined by an edge, and no two edge records brought onto one node pair
 // unless they are one of the identified dart pairs (pd[k], qd[k]).
 Refusal Front::check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
-                            const uint32_t* qdarts, int nd) const {
+                            const uint32_t* qdarts, int nd, const uint32_t* except) const {
   if (n == 0) return Refusal::ok;
+  // Two corners of one hex never merge: the hex would repeat a node (and a wedge keeps exactly
+  // its one merged pair).
+  for (int a = 0; a < n; ++a)
+    if (share_hex(from[a], into[a], except ? except[a] : kNoDart)) return Refusal::shared_hex;
   for (int a = 0; a < n; ++a) {
     if ((nodes_[from[a]].flags & kNodeSurface) && (nodes_[into[a]].flags & kNodeSurface))
       return Refusal::surface_merge;
@@ -560,120 +585,298 @@ Refusal Front::check_merges(const NodeId* from, const NodeId* into, int n, const
   return Refusal::ok;
 }
 
-OpEffect Front::plan_glue(uint32_t dart, GluePlan& gp) const {
+OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nfold,
+                          FoldPlan& fp) const {
   OpEffect fx;
   fx.refusal = Refusal::shape;
-  if (dart == kNoDart || !quad_alive(dart >> 2)) return fx;
-  const uint32_t t = twin(dart);
-  const uint32_t P = dart >> 2, Q = t >> 2, i = dart & 3, j = t & 3;
-  if (P == Q) return fx;
-  const FrontQuad &fp = quads_[FrontQuadId(P)], &fq = quads_[FrontQuadId(Q)];
-  if (fp.back.is_quad() && fq.back.is_quad()) {
-    fx.refusal = Refusal::surface_chord;
-    return fx;
+  fp.glue_p = fp.glue_q = kNoDart;
+  fp.nfold = fp.npairs = fp.nmerge = 0;
+  NodeId cand[4][2];
+  uint32_t cand_hex[4] = {kNoDart, kNoDart, kNoDart, kNoDart};  // the wedge hex a merge folds
+  uint32_t merge_hex[2] = {kNoDart, kNoDart};
+  int ncand = 0;
+  uint32_t removed[4];
+  int nremoved = 0;
+  // Whiskers glued to themselves: a hex side, not already a wedge, its opposite corners merged.
+  for (int k = 0; k < nfold; ++k) {
+    const uint32_t fd = fold_darts[k];
+    if (fd == kNoDart || !quad_alive(fd >> 2)) return fx;
+    const uint32_t R = fd >> 2, i = fd & 3;
+    const FrontQuad& fr = quads_[FrontQuadId(R)];
+    if (fr.back.is_quad()) {
+      fx.refusal = Refusal::surface_chord;
+      return fx;
+    }
+    if (is_wedge_hex(hex_of(fr.back.half_face()).idx())) return fx;  // one wedge face per hex
+    for (int r = 0; r < nremoved; ++r)
+      if (removed[r] == R || hex_of(quads_[FrontQuadId(removed[r])].back.half_face()) ==
+                                 hex_of(fr.back.half_face()))
+        return fx;  // one wedge face per hex, also within one operation
+    for (uint32_t m = 0; m < 4; ++m)
+      if ((twin(qd(R, i + m)) >> 2) == R) return fx;
+    if ((twin(qd(R, i)) >> 2) == (twin(qd(R, i + 1)) >> 2) ||
+        (twin(qd(R, i + 2)) >> 2) == (twin(qd(R, i + 3)) >> 2))
+      return fx;  // a corner of valence two: seam it instead
+    removed[nremoved++] = R;
+    fp.fold_dart[fp.nfold++] = fd;
+    // Edges at corner i+1 are identified, and those at corner i+3.
+    fp.pd[fp.npairs] = qd(R, i);
+    fp.qd[fp.npairs] = qd(R, i + 1);
+    fp.glue_pair[fp.npairs++] = false;
+    fp.pd[fp.npairs] = qd(R, i + 3);
+    fp.qd[fp.npairs] = qd(R, i + 2);
+    fp.glue_pair[fp.npairs++] = false;
+    cand_hex[ncand] = hex_of(fr.back.half_face()).idx();
+    cand[ncand][0] = fr.n[i];
+    cand[ncand++][1] = fr.n[(i + 2) & 3];
   }
-  if (fp.back.is_half_face() && fq.back.is_half_face() &&
-      hex_of(fp.back.half_face()) == hex_of(fq.back.half_face())) {
-    fx.refusal = Refusal::double_cross;
-    return fx;
-  }
-  gp.p = P;
-  gp.q = Q;
-  gp.nmerge = 0;
-  fx.front_change = -2;
   double elen = 0;
-  for (uint32_t k = 0; k < 4; ++k) {
-    gp.pd[k] = qd(P, i + k);
-    gp.qd[k] = qd(Q, j + 4 - k);
-    elen += len(sub(xyz_[fp.n[(i + k + 1) & 3]], xyz_[fp.n[(i + k) & 3]]));
-    const uint32_t tp = twin(gp.pd[k]);
-    if ((tp >> 2) == Q && tp != gp.qd[k]) return fx;  // the quads fold inconsistently
+  if (glue_dart != kNoDart) {
+    if (!quad_alive(glue_dart >> 2)) return fx;
+    const uint32_t t = twin(glue_dart);
+    const uint32_t P = glue_dart >> 2, Q = t >> 2, i = glue_dart & 3, j = t & 3;
+    if (P == Q) return fx;
+    for (int r = 0; r < nremoved; ++r)
+      if (removed[r] == P || removed[r] == Q) return fx;
+    const FrontQuad &fpq = quads_[FrontQuadId(P)], &fqq = quads_[FrontQuadId(Q)];
+    if (fpq.back.is_quad() && fqq.back.is_quad()) {
+      fx.refusal = Refusal::surface_chord;
+      return fx;
+    }
+    if (fpq.back.is_half_face() && fqq.back.is_half_face() &&
+        hex_of(fpq.back.half_face()) == hex_of(fqq.back.half_face())) {
+      fx.refusal = Refusal::double_cross;
+      return fx;
+    }
+    fp.glue_p = P;
+    fp.glue_q = Q;
+    removed[nremoved++] = P;
+    removed[nremoved++] = Q;
+    for (uint32_t k = 0; k < 4; ++k) {
+      fp.pd[fp.npairs] = qd(P, i + k);
+      fp.qd[fp.npairs] = qd(Q, j + 4 - k);
+      fp.glue_pair[fp.npairs++] = true;
+      elen += len(sub(xyz_[fpq.n[(i + k + 1) & 3]], xyz_[fpq.n[(i + k) & 3]]));
+    }
+    elen *= 0.25;
+    for (uint32_t k = 2; k < 4; ++k) {
+      cand[ncand][0] = fpq.n[(i + k) & 3];
+      cand[ncand++][1] = fqq.n[(j + 5 - k) & 3];
+    }
   }
-  elen *= 0.25;
-  for (uint32_t k = 2; k < 4; ++k) {
-    const NodeId x = fp.n[(i + k) & 3], y = fq.n[(j + 5 - k) & 3];
+  fx.front_change = static_cast<int16_t>(-nremoved);
+  // Distinct merges; a node in two different merges would merge three nodes: refused.
+  for (int c = 0; c < ncand; ++c) {
+    const NodeId x = cand[c][0], y = cand[c][1];
     if (x == y) continue;
+    bool dup = false;
+    for (int m = 0; m < fp.nmerge; ++m) {
+      const bool same = (fp.from[m] == x && fp.into[m] == y) || (fp.from[m] == y && fp.into[m] == x);
+      if (same) {
+        dup = true;
+        if (cand_hex[c] != kNoDart) merge_hex[m] = cand_hex[c];
+        continue;
+      }
+      if (fp.from[m] == x || fp.into[m] == x || fp.from[m] == y || fp.into[m] == y) return fx;
+    }
+    if (dup) continue;
+    if (fp.nmerge == 2) return fx;
     // The surface node survives; otherwise the older node.
     const bool xs = nodes_[x].flags & kNodeSurface, ys = nodes_[y].flags & kNodeSurface;
     const bool keep_x = xs != ys ? xs : x < y;
-    gp.from[gp.nmerge] = keep_x ? y : x;
-    gp.into[gp.nmerge] = keep_x ? x : y;
-    const double dist = len(sub(xyz_[x], xyz_[y])) / (elen > 0 ? elen : 1);
-    if (dist > fx.geometry) fx.geometry = dist;
-    ++gp.nmerge;
+    fp.from[fp.nmerge] = keep_x ? y : x;
+    fp.into[fp.nmerge] = keep_x ? x : y;
+    merge_hex[fp.nmerge] = cand_hex[c];
+    if (elen > 0) {
+      const double dist = len(sub(xyz_[x], xyz_[y])) / elen;
+      if (dist > fx.geometry) fx.geometry = dist;
+    }
+    ++fp.nmerge;
   }
-  fx.merges = uint8_t(gp.nmerge);
-  fx.refusal = check_merges(gp.from, gp.into, gp.nmerge, gp.pd, gp.qd, 4);
+  fx.merges = uint8_t(fp.nmerge);
+  fx.refusal = check_merges(fp.from, fp.into, fp.nmerge, fp.pd, fp.qd, fp.npairs, merge_hex);
   if (fx.refusal != Refusal::ok) return fx;
-  for (uint32_t k = 0; k < 4; ++k) {
-    const FrontEdgeId rp = edge(dart_node(gp.pd[k]), dart_node(qd(P, i + k + 1)));
-    if (!rp.valid()) {
+  {
+    uint32_t ga = kNoDart, gb = kNoDart;
+    if (fp.glue_p != kNoDart) {
+      const Link bp = quads_[FrontQuadId(fp.glue_p)].back, bq = quads_[FrontQuadId(fp.glue_q)].back;
+      if (bp.is_half_face()) ga = bp.half_face().idx();
+      if (bq.is_half_face()) gb = bq.half_face().idx();
+    }
+    if (fp.nmerge && faces_coincide(fp.from, fp.into, fp.nmerge, ga, gb)) {
+      fx.refusal = Refusal::face_exists;
+      return fx;
+    }
+  }
+  fx.refusal = Refusal::shape;
+  // Rewire on paper, in order: a pair whose darts are twins is an edge leaving the front; the
+  // others make their outer neighbours twins. No outer neighbour may be a removed quad.
+  uint32_t ov_from[16], ov_to[16];
+  int nov = 0;
+  const auto cur = [&](uint32_t dd) {
+    for (int o = nov - 1; o >= 0; --o)
+      if (ov_from[o] == dd) return ov_to[o];
+    return twin(dd);
+  };
+  bool internal[8];
+  for (int k = 0; k < fp.npairs; ++k) {
+    const uint32_t ta = cur(fp.pd[k]);
+    internal[k] = ta == fp.qd[k];
+    if (internal[k]) continue;
+    const uint32_t tb = cur(fp.qd[k]);
+    ov_from[nov] = ta;
+    ov_to[nov++] = tb;
+    ov_from[nov] = tb;
+    ov_to[nov++] = ta;
+  }
+  // In the end every live quad's rewired dart must face a live quad.
+  for (int o = 0; o < nov; ++o) {
+    bool from_removed = false, to_removed = false;
+    for (int r = 0; r < nremoved; ++r) {
+      from_removed |= (ov_from[o] >> 2) == removed[r];
+      to_removed |= (cur(ov_from[o]) >> 2) == removed[r];
+    }
+    if (!from_removed && to_removed) return fx;
+    // A live whisker left facing itself would be folded: only a wedge glue may do that.
+    if (!from_removed && (cur(ov_from[o]) >> 2) == (ov_from[o] >> 2)) {
+      fx.refusal = Refusal::merge_conflict;
+      return fx;
+    }
+  }
+  // Each merged node must end with one fan: walking around `from` through the rewired twins
+  // must meet `into` (otherwise the front would be pinched there, two fans at one node).
+  const auto removed_q = [&](uint32_t q) {
+    for (int r = 0; r < nremoved; ++r)
+      if (removed[r] == q) return true;
+    return false;
+  };
+  const auto live_dart_at = [&](NodeId v) {
+    const uint32_t d0 = nodes_[v].dart;
+    if (d0 == kNoDart) return kNoDart;
+    uint32_t dd = d0, g = 0;
+    do {
+      if (!removed_q(dd >> 2)) return dd;
+      dd = rotate(dd);
+    } while (dd != d0 && ++g < kFanBound);
+    return kNoDart;
+  };
+  const auto live_count = [&](NodeId v) {
+    const uint32_t d0 = nodes_[v].dart;
+    if (d0 == kNoDart) return 0u;
+    uint32_t dd = d0, g = 0, n = 0;
+    do {
+      n += !removed_q(dd >> 2);
+      dd = rotate(dd);
+    } while (dd != d0 && ++g < kFanBound);
+    return n;
+  };
+  for (int m = 0; m < fp.nmerge; ++m) {
+    const uint32_t a0 = live_dart_at(fp.from[m]);
+    if (a0 == kNoDart) continue;
+    const uint32_t expect = live_count(fp.from[m]) + live_count(fp.into[m]);
+    uint32_t dd = a0, g = 0;
+    do {
+      if (removed_q(dd >> 2)) return fx;  // the walk must stay on live quads
+      dd = cur((dd & ~3u) | ((dd + 3) & 3));
+    } while (dd != a0 && ++g < kFanBound);
+    if (g + 1 != expect) {
+      fx.refusal = Refusal::merge_conflict;
+      return fx;
+    }
+  }
+  fx.refusal = Refusal::ok;
+  for (int k = 0; k < fp.npairs; ++k) {
+    const uint32_t a = fp.pd[k], b = fp.qd[k];
+    const FrontEdgeId ra = edge(dart_node(a), dart_node(qd(a >> 2, (a & 3) + 1)));
+    const FrontEdgeId rb = edge(dart_node(b), dart_node(qd(b >> 2, (b & 3) + 1)));
+    if (!ra.valid() || !rb.valid()) {
       fx.refusal = Refusal::shape;
       return fx;
     }
-    const FrontEdge& er = edges_[rp];
-    if (twin(gp.pd[k]) == gp.qd[k]) {
-      const int need = (er.flags & kEdgeSurface) ? 1 : min_interior_degree_;
-      if (int(er.hexes) < need) {
+    const FrontEdge &ea = edges_[ra], &eb = edges_[rb];
+    const int hexes = int(ea.hexes) + (rb != ra ? int(eb.hexes) : 0);
+    const bool surface = (ea.flags | (rb != ra ? eb.flags : 0)) & kEdgeSurface;
+    const int target = (ea.flags & kEdgeSurface) ? ea.target : eb.target;
+    if (internal[k]) {
+      if (!fp.glue_pair[k]) {
+        fx.refusal = Refusal::shape;
+        return fx;
+      }
+      if (hexes < (surface ? 1 : min_interior_degree_)) {
         fx.refusal = Refusal::low_degree;
         return fx;
       }
       ++fx.finished;
-      fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(int(er.hexes) - int(er.target)));
-    } else {
-      const FrontEdgeId rq = edge(dart_node(gp.qd[k]), dart_node(qd(Q, j + 5 - k)));
-      if (rq.valid() && rq != rp) {
-        const FrontEdge& eq = edges_[rq];
-        const int sum = int(er.hexes) + int(eq.hexes);
-        const int tgt = (er.flags & kEdgeSurface) ? er.target : eq.target;
-        if (sum > tgt) fx.overshoot = static_cast<int16_t>(fx.overshoot + sum - tgt);
-      }
+      fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(hexes - target));
+    } else if (rb != ra && hexes > target) {
+      fx.overshoot = static_cast<int16_t>(fx.overshoot + hexes - target);
     }
   }
   return fx;
 }
 
-OpEffect Front::plan_collapse(uint32_t dart, GluePlan& gp) const {
-  OpEffect fx;
-  fx.refusal = Refusal::shape;
-  if (dart == kNoDart || !quad_alive(dart >> 2)) return fx;
-  const uint32_t R = dart >> 2, i = dart & 3;
-  const FrontQuad& fr = quads_[FrontQuadId(R)];
-  if (fr.back.is_quad()) {
-    fx.refusal = Refusal::surface_chord;
+int Front::folded_by_glue(uint32_t dart, uint32_t* wedge_darts, int cap) const {
+  FoldPlan fp;
+  const OpEffect fx = plan_fold(dart, nullptr, 0, fp);
+  if (fx.refusal != Refusal::merge_conflict && fx.refusal != Refusal::shared_hex) return 0;
+  // A whisker other than the two joined ones holding a merged pair at opposite corners would
+  // be folded onto itself by the merge: the paper's adjacent sheetchords of a self-intersecting
+  // chord.
+  int n = 0;
+  for (int a = 0; a < fp.nmerge; ++a) {
+    const NodeId x = fp.from[a], y = fp.into[a];
+    const uint32_t d0 = nodes_[x].dart;
+    if (d0 == kNoDart) continue;
+    uint32_t dd = d0, g = 0;
+    do {
+      const uint32_t q = dd >> 2;
+      if (q != fp.glue_p && q != fp.glue_q && quads_[FrontQuadId(q)].n[((dd & 3) + 2) & 3] == y) {
+        if (n == cap) return -1;
+        wedge_darts[n++] = dd;
+      }
+      dd = rotate(dd);
+    } while (dd != d0 && ++g < kFanBound);
+  }
+  return n;
+}
+
+bool Front::is_wedge_hex(uint32_t h) const {
+  for (const WedgeRecord& w : wedges_)
+    if (w.hex.idx() == h) return true;
+  return false;
+}
+
+OpEffect Front::plan_op_fold(Op op, FoldPlan& fp) const {
+  if (op.kind == OpKind::glue) return plan_fold(op.dart, nullptr, 0, fp);
+  if (op.kind == OpKind::collapse) return plan_fold(kNoDart, &op.dart, 1, fp);
+  uint32_t wd[2];
+  const int n = folded_by_glue(op.dart, wd, 2);
+  if (n <= 0) {
+    OpEffect fx;
+    fx.refusal = n < 0 ? Refusal::merge_conflict : Refusal::shape;
     return fx;
   }
-  for (uint32_t k = 0; k < 4; ++k)
-    if ((twin(qd(R, i + k)) >> 2) == R) return fx;
-  if ((twin(qd(R, i)) >> 2) == (twin(qd(R, i + 1)) >> 2) ||
-      (twin(qd(R, i + 2)) >> 2) == (twin(qd(R, i + 3)) >> 2))
-    return fx;  // a corner of valence two: seam it first
-  const NodeId x = fr.n[i], y = fr.n[(i + 2) & 3];
-  const bool xs = nodes_[x].flags & kNodeSurface, ys = nodes_[y].flags & kNodeSurface;
-  const bool keep_x = xs != ys ? xs : x < y;
-  gp.p = gp.q = R;
-  gp.nmerge = 1;
-  gp.from[0] = keep_x ? y : x;
-  gp.into[0] = keep_x ? x : y;
-  // Identified darts: the two edges at corner i+1 and the two at corner i+3.
-  gp.pd[0] = qd(R, i);
-  gp.qd[0] = qd(R, i + 1);
-  gp.pd[1] = qd(R, i + 3);
-  gp.qd[1] = qd(R, i + 2);
-  fx.front_change = -1;
-  fx.merges = 1;
-  fx.refusal = check_merges(gp.from, gp.into, 1, gp.pd, gp.qd, 2);
-  return fx;
+  return plan_fold(op.dart, wd, n, fp);
 }
 
 OpEffect Front::check(Op op) const {
-  if (op.kind == OpKind::glue) {
-    GluePlan gp;
-    return plan_glue(op.dart, gp);
+  if (op.kind == OpKind::layer) {
+    // Valid when every front node has valence three or more (a vertical edge per node).
+    OpEffect fx;
+    fx.front_change = 0;
+    for (uint32_t q = 0; q < quads_.size(); ++q) {
+      if (!quads_[FrontQuadId(q)].alive) continue;
+      for (int i = 0; i < 4; ++i)
+        if (valence(quads_[FrontQuadId(q)].n[i]) < 3) {
+          fx.refusal = Refusal::shape;
+          return fx;
+        }
+    }
+    return fx;
   }
-  if (op.kind == OpKind::collapse) {
-    GluePlan gp;
-    return plan_collapse(op.dart, gp);
+  if (op.kind == OpKind::glue || op.kind == OpKind::collapse || op.kind == OpKind::wedge_glue) {
+    FoldPlan fp;
+    return plan_op_fold(op, fp);
   }
   HexPlan hp;
   return plan_hex(op, hp);
@@ -684,7 +887,7 @@ OpEffect Front::check(Op op) const {
 Status Front::new_node(const Vec3& p, NodeId* out, Diag& d) {
   const uint32_t id = static_cast<uint32_t>(nodes_.size());
   if (id >= 0xfffffff0u) return d.fail(Status::limit_exceeded, "more than 2^32 nodes");
-  if (!nodes_.push_back(FrontNode{kNoDart, kNone, id, 0}) || !xyz_.push_back(p))
+  if (!nodes_.push_back(FrontNode{kNoDart, kNone, id, kNone, 0}) || !xyz_.push_back(p))
     return d.fail(Status::out_of_memory, "out of memory adding node %u", id + 1);
   *out = NodeId(id);
   return Status::ok;
@@ -762,6 +965,142 @@ void Front::fix_node_dart(NodeId v) {
   FrontNode& fn = nodes_[v];
   if (node_has_corner(v, fn.dart)) return;
   fn.dart = kNoDart;
+  release_node_hexes(v);
+}
+
+Status Front::add_node_hex(NodeId v, uint32_t h, Diag& d) {
+  uint32_t r;
+  if (!free_hex_refs_.empty()) {
+    r = free_hex_refs_.back();
+    free_hex_refs_.pop_back();
+  } else {
+    r = static_cast<uint32_t>(hex_refs_.size());
+    if (!hex_refs_.push_back(HexRef{}))
+      return d.fail(Status::out_of_memory, "out of memory listing the hexes at node %u", v.idx() + 1);
+  }
+  hex_refs_[r] = HexRef{h, nodes_[v].hexes};
+  nodes_[v].hexes = r;
+  return Status::ok;
+}
+
+void Front::release_node_hexes(NodeId v) {
+  for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
+    const uint32_t next = hex_refs_[r].next;
+    (void)free_hex_refs_.push_back(r);
+    r = next;
+  }
+  nodes_[v].hexes = kNone;
+}
+
+bool Front::share_hex(NodeId u, NodeId v, uint32_t except) const {
+  for (uint32_t r = nodes_[u].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
+    if (hex_refs_[r].hex == except) {
+      r = hex_refs_[r].next;
+      continue;
+    }
+    const uint32_t hi = hex_refs_[r].hex - first_hex_;
+    if (hi < hex_corners_.size())
+      for (int c = 0; c < 8; ++c)
+        if (find(hex_corners_[hi].n[c]) == v) return true;
+    r = hex_refs_[r].next;
+  }
+  return false;
+}
+
+bool Front::faces_coincide(const NodeId* from, const NodeId* into, int n, uint32_t glued_a,
+                           uint32_t glued_b) const {
+  const auto map = [&](NodeId x) {
+    x = find(x);
+    for (int a = 0; a < n; ++a)
+      if (x == from[a]) return into[a];
+    return x;
+  };
+  const auto sorted_face = [&](uint32_t h, uint32_t f, NodeId* out, bool mapped) {
+    const uint32_t hi = h - first_hex_;
+    for (int k = 0; k < 4; ++k) {
+      const NodeId c = hex_corners_[hi].n[hex::kFaceCorners[f][k]];
+      out[k] = mapped ? map(c) : find(c);
+    }
+    for (int a = 1; a < 4; ++a)
+      for (int b = a; b > 0 && out[b] < out[b - 1]; --b) {
+        const NodeId t = out[b];
+        out[b] = out[b - 1];
+        out[b - 1] = t;
+      }
+    return out[0] != out[1] && out[1] != out[2] && out[2] != out[3];  // not folded
+  };
+  for (int a = 0; a < n; ++a)
+    for (uint32_t r1 = nodes_[from[a]].hexes, g1 = 0; r1 != kNone && g1 < 4096; ++g1) {
+      const uint32_t h1 = hex_refs_[r1].hex;
+      r1 = hex_refs_[r1].next;
+      if (h1 - first_hex_ >= hex_corners_.size()) continue;
+      for (uint32_t f1 = 0; f1 < 6; ++f1) {
+        NodeId s1[4], u1[4];
+        if (!sorted_face(h1, f1, s1, true)) continue;
+        (void)sorted_face(h1, f1, u1, false);
+        bool has = false;
+        for (int k = 0; k < 4; ++k) has |= s1[k] == into[a];
+        if (!has) continue;
+        for (uint32_t r2 = nodes_[into[a]].hexes, g2 = 0; r2 != kNone && g2 < 4096; ++g2) {
+          const uint32_t h2 = hex_refs_[r2].hex;
+          r2 = hex_refs_[r2].next;
+          if (h2 - first_hex_ >= hex_corners_.size()) continue;
+          for (uint32_t f2 = 0; f2 < 6; ++f2) {
+            if (h2 == h1 && f2 == f1) continue;
+            NodeId s2[4], u2[4];
+            if (!sorted_face(h2, f2, s2, true)) continue;
+            if (s1[0] != s2[0] || s1[1] != s2[1] || s1[2] != s2[2] || s1[3] != s2[3]) continue;
+            (void)sorted_face(h2, f2, u2, false);
+            // Two sides of one interior face coincide already: that is not a new coincidence.
+            if (u1[0] == u2[0] && u1[1] == u2[1] && u1[2] == u2[2] && u1[3] == u2[3]) continue;
+            const uint32_t x = h1 * 6 + f1, y = h2 * 6 + f2;
+            if ((x == glued_a && y == glued_b) || (x == glued_b && y == glued_a)) continue;
+            if (getenv("STC_WEAVE_DEBUG_FACES"))
+              fprintf(stderr, "faces coincide: hex %u face %u and hex %u face %u (%u %u %u %u)\n", h1, f1,
+                      h2, f2, s1[0].idx(), s1[1].idx(), s1[2].idx(), s1[3].idx());
+            return true;
+          }
+        }
+      }
+    }
+  return false;
+}
+
+bool Front::interior_face_exists(const NodeId* c4) const {
+  NodeId want[4] = {c4[0], c4[1], c4[2], c4[3]};
+  for (int a = 1; a < 4; ++a)
+    for (int b = a; b > 0 && want[b] < want[b - 1]; --b) {
+      const NodeId t = want[b];
+      want[b] = want[b - 1];
+      want[b - 1] = t;
+    }
+  for (uint32_t r = nodes_[c4[0]].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
+    const uint32_t h = hex_refs_[r].hex, hi = h - first_hex_;
+    r = hex_refs_[r].next;
+    if (hi >= hex_corners_.size()) continue;
+    for (uint32_t f = 0; f < 6; ++f) {
+      NodeId got[4];
+      for (int k = 0; k < 4; ++k) got[k] = find(hex_corners_[hi].n[hex::kFaceCorners[f][k]]);
+      for (int a = 1; a < 4; ++a)
+        for (int b = a; b > 0 && got[b] < got[b - 1]; --b) {
+          const NodeId t = got[b];
+          got[b] = got[b - 1];
+          got[b - 1] = t;
+        }
+      if (got[0] != want[0] || got[1] != want[1] || got[2] != want[2] || got[3] != want[3]) continue;
+      // The same nodes on a whisker of the front are fine: the new face is glued to it next.
+      bool on_front = false;
+      const uint32_t d0 = nodes_[c4[0]].dart;
+      uint32_t dd = d0, n = 0;
+      if (d0 != kNoDart) do {
+          const Link b = quads_[FrontQuadId(dd >> 2)].back;
+          on_front |= b.is_half_face() && b.half_face() == half_face(HexId(h), f);
+          dd = rotate(dd);
+        } while (dd != d0 && ++n < kFanBound);
+      if (!on_front) return true;
+    }
+  }
+  return false;
 }
 
 Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
@@ -848,6 +1187,12 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     }
   }
   for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hp.c[ec(e, 0)], hp.c[ec(e, 1)], d));
+  {
+    Hex8 hx;
+    for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];
+    if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
+    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hp.c[c], h, d));
+  }
   // Anchor the corners on live darts: a new whisker, an outer quad, or off the front.
   for (int c = 0; c < 8; ++c) {
     const NodeId v = hp.c[c];
@@ -896,6 +1241,19 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
     e = next;
   }
   nodes_[from].edges = kNone;
+  // Hex lists: from's hexes are now at into.
+  {
+    uint32_t r = nodes_[from].hexes, last = kNone;
+    for (uint32_t g = 0; r != kNone && g < (1u << 20); ++g) {
+      last = r;
+      r = hex_refs_[r].next;
+    }
+    if (last != kNone) {
+      hex_refs_[last].next = nodes_[into].hexes;
+      nodes_[into].hexes = nodes_[from].hexes;
+    }
+    nodes_[from].hexes = kNone;
+  }
   // Corners: the two fans were joined by the rewiring; rename every corner of the joint fan.
   const uint32_t d0 = nodes_[from].dart != kNoDart ? nodes_[from].dart : nodes_[into].dart;
   if (d0 != kNoDart) {
@@ -918,23 +1276,34 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
   return Status::ok;
 }
 
-Status Front::commit_glue(const GluePlan& gp, bool collapse, Stc* out, Diag& d) {
-  // Nodes of the quads being removed, each re-anchored on a dart outside them.
-  NodeId ns[8];
-  uint32_t anchor[8];
+Status Front::commit_fold(const FoldPlan& fp, Stc* out, Diag& d) {
+  uint32_t removed[4];
+  int nremoved = 0;
+  for (int k = 0; k < fp.nfold; ++k) removed[nremoved++] = fp.fold_dart[k] >> 2;
+  if (fp.glue_p != kNoDart) {
+    removed[nremoved++] = fp.glue_p;
+    removed[nremoved++] = fp.glue_q;
+  }
+  const auto is_removed = [&](uint32_t q) {
+    for (int r = 0; r < nremoved; ++r)
+      if (removed[r] == q) return true;
+    return false;
+  };
+  // Nodes of the removed quads, each re-anchored on a dart outside them.
+  NodeId ns[16];
+  uint32_t anchor[16];
   int nn = 0;
-  const uint32_t qs[2] = {gp.p, gp.q};
-  for (int s = 0; s < (collapse ? 1 : 2); ++s)
+  for (int r = 0; r < nremoved; ++r)
     for (int i = 0; i < 4; ++i) {
-      const NodeId v = quads_[FrontQuadId(qs[s])].n[i];
+      const NodeId v = quads_[FrontQuadId(removed[r])].n[i];
       bool dup = false;
       for (int k = 0; k < nn; ++k) dup |= ns[k] == v;
       if (dup) continue;
-      uint32_t dd = qd(qs[s], i), a = kNoDart;
+      uint32_t dd = qd(removed[r], i), a = kNoDart;
       for (uint32_t g = 0; g < kFanBound; ++g) {
         dd = rotate(dd);
-        if (dd == qd(qs[s], i)) break;
-        if ((dd >> 2) != gp.p && (dd >> 2) != gp.q) {
+        if (dd == qd(removed[r], i)) break;
+        if (!is_removed(dd >> 2)) {
           a = dd;
           break;
         }
@@ -942,65 +1311,71 @@ Status Front::commit_glue(const GluePlan& gp, bool collapse, Stc* out, Diag& d) 
       ns[nn] = v;
       anchor[nn++] = a;
     }
-  bool seam = false;
-  int internal = 0;
-  const int pairs = collapse ? 2 : 4;
-  for (int k = 0; k < pairs; ++k) {
-    const uint32_t tp = twin(gp.pd[k]);
-    if (!collapse && tp == gp.qd[k]) {
-      ++internal;
-      continue;
-    }
-    const uint32_t tq = twin(gp.qd[k]);
-    quads_[FrontQuadId(tp >> 2)].twin[tp & 3] = tq;
-    quads_[FrontQuadId(tq >> 2)].twin[tq & 3] = tp;
-  }
-  seam = internal >= 2;
-  const FrontQuad fp = quads_[FrontQuadId(gp.p)], fq = quads_[FrontQuadId(gp.q)];
-  if (collapse) {
-    const HalfFaceId z = fp.back.half_face();
-    const HexId h = hex_of(z);
-    WedgeRecord w;
-    w.hex = h;
+  // Wedge records (corners as they are now; resolved to representatives below).
+  WedgeRecord wr[2];
+  for (int k = 0; k < fp.nfold; ++k) {
+    const uint32_t fd = fp.fold_dart[k], i = fd & 3;
+    const FrontQuad& fr = quads_[FrontQuadId(fd >> 2)];
+    const HalfFaceId z = fr.back.half_face();
+    WedgeRecord& w = wr[k];
+    w.hex = hex_of(z);
     w.z_face = uint8_t(local_face(z));
     w.base_face = uint8_t(local_face(z) ^ 1);
     int ks = 0;
     for (uint32_t f = 0; f < 6; ++f)
       if (axis_of(f) != axis_of(local_face(z))) w.side_faces[ks++] = uint8_t(f);
-    w.blade_apex = gp.into[0];
-    const uint32_t i = gp.pd[0] & 3;
-    w.blade_ends[0] = fp.n[(i + 1) & 3];
-    w.blade_ends[1] = fp.n[(i + 3) & 3];
-    if (!wedges_.push_back(w)) return d.fail(Status::out_of_memory, "out of memory");
-    if (out) out->hex_flags[h] |= kHexWedge;
-  } else if (out) {
-    const Link bp = fp.back, bq = fq.back;
-    if (bp.is_quad()) {
-      out->link[bq.half_face()] = bp;
-      out->quad_link[bp.quad()] = bq.half_face();
-    } else if (bq.is_quad()) {
-      out->link[bp.half_face()] = bq;
-      out->quad_link[bq.quad()] = bp.half_face();
-    } else {
-      out->link[bp.half_face()] = bq;
-      out->link[bq.half_face()] = bp;
+    w.blade_apex = fr.n[i];
+    w.blade_ends[0] = fr.n[(i + 1) & 3];
+    w.blade_ends[1] = fr.n[(i + 3) & 3];
+  }
+
+  int internal = 0;
+  for (int k = 0; k < fp.npairs; ++k) {
+    const uint32_t tp = twin(fp.pd[k]);
+    if (tp == fp.qd[k]) {
+      internal += fp.glue_pair[k];
+      continue;
+    }
+    const uint32_t tq = twin(fp.qd[k]);
+    quads_[FrontQuadId(tp >> 2)].twin[tp & 3] = tq;
+    quads_[FrontQuadId(tq >> 2)].twin[tq & 3] = tp;
+  }
+  if (out) {
+    for (int k = 0; k < fp.nfold; ++k) out->hex_flags[wr[k].hex] |= kHexWedge;
+    if (fp.glue_p != kNoDart) {
+      const Link bp = quads_[FrontQuadId(fp.glue_p)].back, bq = quads_[FrontQuadId(fp.glue_q)].back;
+      if (bp.is_quad()) {
+        out->link[bq.half_face()] = bp;
+        out->quad_link[bp.quad()] = bq.half_face();
+      } else if (bq.is_quad()) {
+        out->link[bp.half_face()] = bq;
+        out->quad_link[bq.quad()] = bp.half_face();
+      } else {
+        out->link[bp.half_face()] = bq;
+        out->link[bq.half_face()] = bp;
+      }
     }
   }
-  free_quad(gp.p);
-  if (!collapse) free_quad(gp.q);
+  for (int r = 0; r < nremoved; ++r) free_quad(removed[r]);
   for (int k = 0; k < nn; ++k) nodes_[ns[k]].dart = anchor[k];
-  for (int a = 0; a < gp.nmerge; ++a) STC_TRY(merge_node(gp.from[a], gp.into[a], d));
+  for (int a = 0; a < fp.nmerge; ++a) STC_TRY(merge_node(fp.from[a], fp.into[a], d));
+  for (int k = 0; k < fp.nfold; ++k) {
+    wr[k].blade_apex = find(wr[k].blade_apex);
+    wr[k].blade_ends[0] = find(wr[k].blade_ends[0]);
+    wr[k].blade_ends[1] = find(wr[k].blade_ends[1]);
+    if (!wedges_.push_back(wr[k])) return d.fail(Status::out_of_memory, "out of memory");
+  }
   for (int k = 0; k < nn; ++k) {
     const NodeId v = find(ns[k]);
     fix_node_dart(v);
     if (!touched_.push_back(v)) return d.fail(Status::out_of_memory, "out of memory");
   }
-  if (collapse) {
-    stats_.wedges++;
+  stats_.wedges += uint32_t(fp.nfold);
+  if (fp.glue_p == kNoDart) {
     stats_.by_kind[int(OpKind::collapse)]++;
   } else {
-    stats_.by_kind[int(OpKind::glue)]++;
-    if (seam) stats_.seams++;
+    stats_.by_kind[int(fp.nfold ? OpKind::wedge_glue : OpKind::glue)]++;
+    if (internal >= 2) stats_.seams++;
     else stats_.merges++;
   }
   return Status::ok;
@@ -1008,13 +1383,14 @@ Status Front::commit_glue(const GluePlan& gp, bool collapse, Stc* out, Diag& d) 
 
 Status Front::apply(Op op, Stc* out, Diag& d) {
   stats_.steps++;
-  if (op.kind == OpKind::glue || op.kind == OpKind::collapse) {
-    GluePlan gp;
-    const OpEffect fx = op.kind == OpKind::glue ? plan_glue(op.dart, gp) : plan_collapse(op.dart, gp);
+  if (op.kind == OpKind::layer) return layer(out, d);
+  if (op.kind == OpKind::glue || op.kind == OpKind::collapse || op.kind == OpKind::wedge_glue) {
+    FoldPlan fp;
+    const OpEffect fx = plan_op_fold(op, fp);
     if (fx.refusal != Refusal::ok)
       return d.fail(Status::weave_failed, "internal: %s at dart %u refused (%s)", op_name(op.kind),
                     op.dart, refusal_name(fx.refusal));
-    return commit_glue(gp, op.kind == OpKind::collapse, out, d);
+    return commit_fold(fp, out, d);
   }
   HexPlan hp;
   const OpEffect fx = plan_hex(op, hp);
@@ -1086,9 +1462,11 @@ Status Front::layer(Stc* out, Diag& d) {
       else out->link[fq.back.half_face()] = Link::to(hf);
     }
     for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hx.n[ec(e, 0)], hx.n[ec(e, 1)], d));
+    if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
+    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hx.n[c], h, d));
     stats_.hexes++;
-    stats_.by_kind[int(OpKind::pillow)]++;
   }
+  stats_.by_kind[int(OpKind::layer)]++;
   if (out)
     for (uint32_t q : qs)
       for (int i = 0; i < 4; ++i) {
@@ -1109,11 +1487,168 @@ Status Front::layer(Stc* out, Diag& d) {
     if (copy[v] == kNone) continue;
     nodes_[NodeId(copy[v])].dart = nodes_[NodeId(v)].dart;
     nodes_[NodeId(v)].dart = kNoDart;
+    release_node_hexes(NodeId(v));
     if (!touched_.push_back(NodeId(copy[v]))) return d.fail(Status::out_of_memory, "out of memory");
   }
   (void)h0;
-  stats_.blind_chords += 0;
   return Status::ok;
+}
+
+void Front::debug_fold(Op op) const {
+  FoldPlan fp;
+  const OpEffect fx = plan_op_fold(op, fp);
+  fprintf(stderr, "fold %s: refusal %s, glue %u/%u, folds %d:", op_name(op.kind),
+          refusal_name(fx.refusal), fp.glue_p, fp.glue_q, fp.nfold);
+  for (int k = 0; k < fp.nfold; ++k) fprintf(stderr, " q%u@%u", fp.fold_dart[k] >> 2, fp.fold_dart[k] & 3);
+  fprintf(stderr, "\n pairs:");
+  for (int k = 0; k < fp.npairs; ++k)
+    fprintf(stderr, " (%u>%u %u>%u%s)", dart_node(fp.pd[k]).idx(),
+            dart_node(qd(fp.pd[k] >> 2, (fp.pd[k] & 3) + 1)).idx(), dart_node(fp.qd[k]).idx(),
+            dart_node(qd(fp.qd[k] >> 2, (fp.qd[k] & 3) + 1)).idx(), fp.glue_pair[k] ? "g" : "");
+  fprintf(stderr, "\n merges:");
+  for (int k = 0; k < fp.nmerge; ++k) fprintf(stderr, " %u->%u", fp.from[k].idx(), fp.into[k].idx());
+  fprintf(stderr, "\n");
+}
+
+int Front::debug_duplicate_face() const {
+  const uint32_t nh = static_cast<uint32_t>(hex_corners_.size());
+  for (uint32_t a = 0; a < nh * 6; ++a) {
+    NodeId x[4];
+    for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]);
+    int same = 0;
+    for (uint32_t b = 0; b < nh * 6; ++b) {
+      NodeId y[4];
+      for (int k = 0; k < 4; ++k) y[k] = find(hex_corners_[b / 6].n[hex::kFaceCorners[b % 6][k]]);
+      int hit = 0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) hit += x[i] == y[j];
+      same += hit == 4;
+    }
+    if (same >= 3) return int(a);
+  }
+  return -1;
+}
+
+// ---- canonical hash -----------------------------------------------------------------------
+
+uint64_t Front::canonical_hash(CanonScratch& cs) const {
+  const uint32_t nq = static_cast<uint32_t>(quads_.size());
+  const uint32_t nn = static_cast<uint32_t>(nodes_.size());
+  if (cs.qlabel.size() < nq && (!cs.qlabel.resize(nq, -1) || !cs.qrot.resize(nq, 0))) return 0;
+  if (cs.nlabel.size() < nn && !cs.nlabel.resize(nn, -1)) return 0;
+  // Starting darts: those of the smallest surface quad still on the front; else the darts out
+  // of the smallest surface node on the front; else the darts out of the nodes with the
+  // smallest (valence, degree) signature.
+  cs.starts.clear();
+  uint32_t best_q = kNone, best_qid = kNone;
+  NodeId best_surface;
+  uint64_t best_sig = ~0ull;
+  for (uint32_t q = 0; q < nq; ++q) {
+    const FrontQuad& f = quads_[FrontQuadId(q)];
+    if (!f.alive) continue;
+    if (f.back.is_quad() && f.back.quad().idx() < best_qid) {
+      best_qid = f.back.quad().idx();
+      best_q = q;
+    }
+    for (int i = 0; i < 4; ++i) {
+      const NodeId v = f.n[i];
+      if ((nodes_[v].flags & kNodeSurface) && (!best_surface.valid() || v < best_surface))
+        best_surface = v;
+    }
+  }
+  if (best_q != kNone) {
+    for (uint32_t i = 0; i < 4; ++i) (void)cs.starts.push_back(qd(best_q, i));
+  } else if (best_surface.valid()) {
+    uint32_t dd = nodes_[best_surface].dart, g = 0;
+    do {
+      (void)cs.starts.push_back(dd);
+      dd = rotate(dd);
+    } while (dd != nodes_[best_surface].dart && ++g < kFanBound);
+  } else {
+    for (uint32_t q = 0; q < nq; ++q) {
+      if (!quads_[FrontQuadId(q)].alive) continue;
+      for (uint32_t i = 0; i < 4; ++i) {
+        const NodeId v = quads_[FrontQuadId(q)].n[i];
+        uint32_t deg = 0;
+        for (uint32_t e = nodes_[v].edges; e != kNone && deg < 1000; ++deg) {
+          const FrontEdge& r = edges_[FrontEdgeId(e)];
+          e = r.next[r.n[0] == v ? 0 : 1];
+        }
+        const uint64_t sig = uint64_t(valence(v)) << 32 | deg;
+        if (sig < best_sig) {
+          best_sig = sig;
+          cs.starts.clear();
+        }
+        if (sig == best_sig) (void)cs.starts.push_back(qd(q, i));
+      }
+    }
+  }
+  uint64_t best = ~0ull;
+  for (uint32_t d0 : cs.starts) {
+    uint64_t h = 1469598103934665603ull;
+    const auto mix = [&](uint64_t x) {
+      h ^= x;
+      h *= 1099511628211ull;
+      h ^= h >> 31;
+    };
+    cs.order.clear();
+    cs.seen_nodes.clear();
+    cs.seen_hexes.clear();
+    cs.qlabel[d0 >> 2] = 0;
+    cs.qrot[d0 >> 2] = uint8_t(d0 & 3);
+    (void)cs.order.push_back(d0 >> 2);
+    for (size_t k = 0; k < cs.order.size(); ++k) {
+      const uint32_t q = cs.order[k], r = cs.qrot[q];
+      const FrontQuad& f = quads_[FrontQuadId(q)];
+      for (uint32_t m = 0; m < 4; ++m) {
+        const uint32_t dd = qd(q, r + m), t = twin(dd), tq = t >> 2;
+        if (cs.qlabel[tq] < 0) {
+          cs.qlabel[tq] = int32_t(cs.order.size());
+          cs.qrot[tq] = uint8_t(t & 3);
+          (void)cs.order.push_back(tq);
+        }
+        mix(uint64_t(cs.qlabel[tq]) * 4 + ((t - cs.qrot[tq]) & 3));
+        const NodeId v = f.n[(r + m) & 3];
+        if (nodes_[v].flags & kNodeSurface) {
+          mix((1ull << 40) | v.idx());
+        } else {
+          if (cs.nlabel[v.idx()] < 0) {
+            cs.nlabel[v.idx()] = int32_t(cs.seen_nodes.size());
+            (void)cs.seen_nodes.push_back(v.idx());
+            uint32_t deg = 0;
+            for (uint32_t e = nodes_[v].edges; e != kNone && deg < 1000; ++deg) {
+              const FrontEdge& rr = edges_[FrontEdgeId(e)];
+              e = rr.next[rr.n[0] == v ? 0 : 1];
+            }
+            mix((2ull << 40) | deg);
+          }
+          mix((3ull << 40) | uint32_t(cs.nlabel[v.idx()]));
+        }
+        const FrontEdgeId e = edge(v, f.n[(r + m + 1) & 3]);
+        if (e.valid()) {
+          const FrontEdge& er = edges_[e];
+          mix((4ull << 40) | uint64_t(er.hexes) << 8 | uint64_t(er.target) << 1 | (er.flags & 1));
+        }
+      }
+      if (f.back.is_quad()) {
+        mix((5ull << 40) | f.back.quad().idx());
+      } else {
+        const uint32_t hx = hex_of(f.back.half_face()).idx();
+        uint32_t label = kNone;
+        for (uint32_t l = 0; l < cs.seen_hexes.size(); ++l)
+          if (cs.seen_hexes[l] == hx) label = l;
+        if (label == kNone) {
+          label = static_cast<uint32_t>(cs.seen_hexes.size());
+          (void)cs.seen_hexes.push_back(hx);
+        }
+        mix((6ull << 40) | label | (is_wedge_hex(hx) ? 1ull << 39 : 0));
+      }
+    }
+    for (uint32_t q : cs.order) cs.qlabel[q] = -1;
+    for (uint32_t v : cs.seen_nodes) cs.nlabel[v] = -1;
+    if (h < best) best = h;
+  }
+  return best;
 }
 
 // ---- self-check -------------------------------------------------------------------------------

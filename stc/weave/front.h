@@ -34,6 +34,7 @@ struct FrontNode {
   uint32_t dart;    // a dart starting at this node (kNoDart when the node is off the front)
   uint32_t edges;   // head of the node's list of mesh edges
   uint32_t parent;  // union-find of merged nodes (itself for a representative)
+  uint32_t hexes;   // head of the node's list of hexes (kept while the node is on the front)
   uint8_t flags;
 };
 
@@ -66,7 +67,12 @@ enum class OpKind : uint8_t {
   close5,    // k=5 on a quad whose four corners have valence 3
   pillow,    // k=1 on one quad: two new blind chords
   collapse,  // a wedge: a whisker glued to itself along two edges (opposite corners merged)
+  wedge_glue,  // a join whose merge folds other whiskers onto themselves: those become wedges
+               // first (the paper's joined sheetchords of a self-intersecting chord), then the
+               // join is made
+  layer,     // a hex on every front quad (the whole front pillowed: a new sheet parallel to it)
 };
+constexpr int kOpKinds = 12;
 const char* op_name(OpKind k);
 
 // An operation anchored at a dart (see Front::check for the meaning of the dart per kind).
@@ -87,6 +93,8 @@ enum class Refusal : uint8_t {
   surface_merge,  // two surface nodes would be merged (the surface would change)
   merge_conflict, // a merge would make two edges or faces coincide that are not being joined
   surface_chord,  // two surface quads glued (a chord of no hex) or a surface quad collapsed
+  face_exists,    // a new face would repeat an interior face (a face in three or more hexes)
+  shared_hex,     // a merge would join two corners of one hex
 };
 const char* refusal_name(Refusal r);
 
@@ -115,8 +123,18 @@ struct WedgeRecord {
 
 struct FrontStats {
   uint32_t hexes = 0, seams = 0, merges = 0, wedges = 0, blind_chords = 0;
-  uint32_t by_kind[10] = {};
+  uint32_t by_kind[kOpKinds] = {};
   uint32_t steps = 0;
+};
+
+// Scratch memory of Front::canonical_hash.
+struct CanonScratch {
+  explicit CanonScratch(Alloc& a = default_alloc())
+      : qlabel(a), qrot(a), nlabel(a), order(a), seen_nodes(a), seen_hexes(a), starts(a) {}
+  Vec<int32_t> qlabel;
+  Vec<uint8_t> qrot;
+  Vec<int32_t> nlabel;
+  Vec<uint32_t> order, seen_nodes, seen_hexes, starts;
 };
 
 class Front {
@@ -191,6 +209,15 @@ class Front {
   void set_min_interior_degree(int d) { min_interior_degree_ = d; }
   int min_interior_degree() const { return min_interior_degree_; }
 
+  // A hash of the front state that does not depend on the ids of interior nodes, front quads
+  // or hexes (only on the front's combinatorics, its edges' hex counts and targets, the surface
+  // nodes and quads it still holds, and which whiskers start from one hex): equal states reached
+  // by different orders of operations hash alike. The minimum over canonical starting darts.
+  uint64_t canonical_hash(CanonScratch& cs) const;
+  void debug_fold(Op op) const;
+  // Debug: a face (node set) on three or more sides of this front's hexes, or -1.
+  int debug_duplicate_face() const;
+
   // Structural self-check of the front (twins, corners, edge records, orientation): for tests
   // and STC_VALIDATE_EACH_STEP. Returns weave_failed naming the broken fact.
   Status validate(Diag& d) const;
@@ -202,20 +229,33 @@ class Front {
     bool fresh[8];      // corner is a new node
     Vec3 pos[8];
   };
-  struct GluePlan {
-    uint32_t p, q;      // the two quads
-    uint32_t pd[4], qd[4];  // identified darts: pd[k] with qd[k]
-    NodeId from[2], into[2];  // node merges (from merged into into), count in nmerge
+  // A join of two whiskers and/or whiskers glued to themselves (wedges): the quads removed,
+  // the dart pairs identified (rewired in order: the wedges' first, then the join's), and the
+  // node merges this implies.
+  struct FoldPlan {
+    uint32_t glue_p, glue_q;       // the joined quads (kNoDart: no join)
+    uint32_t fold_dart[2];         // dart at the merged corner of each whisker made a wedge
+    int nfold;
+    uint32_t pd[8], qd[8];         // identified darts
+    bool glue_pair[8];             // pairs of the join (the others are a wedge's)
+    int npairs;
+    NodeId from[2], into[2];       // node merges (from merged into into)
     int nmerge;
   };
   OpEffect plan_hex(Op op, HexPlan& hp) const;
-  OpEffect plan_glue(uint32_t dart, GluePlan& gp) const;
-  OpEffect plan_collapse(uint32_t dart, GluePlan& gp) const;
+  OpEffect plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nfold,
+                     FoldPlan& fp) const;
+  // The whiskers a join at `dart` would fold onto themselves (darts at the corner to merge);
+  // 0 when the join has no such conflict.
+  int folded_by_glue(uint32_t dart, uint32_t* wedge_darts, int cap) const;
+  OpEffect plan_op_fold(Op op, FoldPlan& fp) const;
+  bool is_wedge_hex(uint32_t h) const;
   void effect_of_hex(const HexPlan& hp, OpEffect& fx) const;
+  // except[a]: the hex a merge may fold (a wedge being formed), or kNoDart.
   Refusal check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
-                       const uint32_t* qd, int nd) const;
+                       const uint32_t* qd, int nd, const uint32_t* except = nullptr) const;
   Status commit_hex(const HexPlan& hp, OpKind kind, Stc* out, Diag& d);
-  Status commit_glue(const GluePlan& gp, bool collapse, Stc* out, Diag& d);
+  Status commit_fold(const FoldPlan& fp, Stc* out, Diag& d);
   Status merge_node(NodeId from, NodeId into, Diag& d);
   Status add_edge_hex(NodeId u, NodeId v, Diag& d);
   Status new_node(const Vec3& p, NodeId* out, Diag& d);
@@ -223,6 +263,15 @@ class Front {
   void free_quad(uint32_t q);
   void unlink_edge(NodeId v, uint32_t e);
   bool node_has_corner(NodeId v, uint32_t dart) const;
+  Status add_node_hex(NodeId v, uint32_t h, Diag& d);
+  void release_node_hexes(NodeId v);
+  // u and v are corners of one hex other than `except` (or of `except` more than once merged).
+  bool share_hex(NodeId u, NodeId v, uint32_t except) const;
+  bool interior_face_exists(const NodeId* c4) const;  // a hex side not on the front has these nodes
+  // After merging from[a] into into[a], would two hex sides at a merged node have the same
+  // nodes (other than the joined whiskers' sides `glued_a`, `glued_b`, half-face ids or kNoDart)?
+  bool faces_coincide(const NodeId* from, const NodeId* into, int n, uint32_t glued_a,
+                      uint32_t glued_b) const;
   void fix_node_dart(NodeId v);
   uint32_t dart_of(uint32_t q, NodeId v) const;  // dart of quad q starting at v, or kNoDart
 
@@ -235,6 +284,13 @@ class Front {
   Vec<uint32_t> free_edges_;
   Vec<NodeId> touched_;
   Vec<WedgeRecord> wedges_;
+  Vec<Hex8> hex_corners_;  // corners of the hexes made by this front (hex first_hex_ + i)
+  // Lists of the hexes at each front node (released when the node leaves the front).
+  struct HexRef {
+    uint32_t hex, next;
+  };
+  Vec<HexRef> hex_refs_;
+  Vec<uint32_t> free_hex_refs_;
   size_t live_quads_ = 0;
   uint32_t first_hex_ = 0, next_hex_ = 0, first_new_node_ = 0;
   BlockId block_;

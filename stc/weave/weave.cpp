@@ -13,6 +13,7 @@
 
 #include "stc/check/check.h"
 #include "stc/weave/surface_check.h"
+#include "stc/wedge/wedge.h"
 
 namespace stc {
 namespace {
@@ -33,6 +34,8 @@ int base_rank(OpKind k) {
     case OpKind::blind: return 5;
     case OpKind::pillow: return 12;
     case OpKind::collapse: return 30;
+    case OpKind::wedge_glue: return 24;
+    case OpKind::layer: return 40;
     case OpKind::none: break;
   }
   return kBuckets - 1;
@@ -118,12 +121,24 @@ struct Candidate {
   int score = kBuckets;
 };
 
-inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, Candidate& best) {
+// What evaluate() may propose: only ideal operations (the bucket queue), operations that
+// grow the front (refused once the front has grown too much: a spiral of blind chords or pillows
+// that never closes), and wedge joins.
+struct EvalMode {
+  bool ideal_only = true;
+  bool allow_growth = true;
+  bool allow_wedges = false;
+};
+
+inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, const EvalMode& m,
+                     Candidate& best) {
   const Op op{k, dart};
   const OpEffect fx = f.check(op);
   if (fx.refusal != Refusal::ok) return;
   if (ideal_only && !ideal(k, fx)) return;
-  const int s = score_of(k, fx);
+  if (!m.allow_growth && fx.front_change > 0) return;
+  // Outside the ideal queue a placement that grows the front pays for it.
+  const int s = score_of(k, fx) + (m.ideal_only ? 0 : 2 * (fx.front_change > 0 ? fx.front_change : 0));
   if (s < best.score) {
     best.op = op;
     best.score = s;
@@ -133,36 +148,224 @@ inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, C
 // The best operation anchored at node v. Ideal-only evaluation tries only the configurations
 // that can be ideal (cheap: a few plans per vertex); the full one tries every kind at every
 // dart of the vertex.
-Candidate evaluate(const Front& f, NodeId v, bool ideal_only) {
+Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
   Candidate best;
   const uint32_t d0 = f.node_dart(v);
   if (d0 == kNoDart) return best;
+  const bool io = m.ideal_only;
   const uint32_t val = f.valence(v);
+  // Remaining hexes of each edge at v, looked up once.
+  int rem[16];
+  const uint32_t nv = val < 16 ? val : 16;
   uint32_t dd = d0;
   int convex = 0;
-  for (uint32_t n = 0; n < val; ++n, dd = f.rotate(dd)) convex += f.remaining(dd) == 1;
+  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
+    rem[n] = f.remaining(dd);
+    convex += rem[n] == 1;
+  }
   dd = d0;
-  for (uint32_t n = 0; n < val; ++n, dd = f.rotate(dd)) {
-    const int r = f.remaining(dd);
-    if (val == 2 || r <= 0 || !ideal_only) consider(f, OpKind::glue, dd, false, best);
-    if (val == 2 && ideal_only) continue;
-    if (val == 3 && n == 0 && (convex == 3 || !ideal_only)) {
-      consider(f, OpKind::cross, dd, ideal_only, best);
+  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
+    const int r = rem[n];
+    if (val == 2 || r <= 0 || !io) consider(f, OpKind::glue, dd, false, m, best);
+    if (m.allow_wedges && (val == 2 || !io)) consider(f, OpKind::wedge_glue, dd, false, m, best);
+    if (val == 2 && io) continue;
+    if (val == 3 && n == 0 && (convex == 3 || !io)) {
+      consider(f, OpKind::cross, dd, io, m, best);
       // A quad at v whose corners all have valence 3: the hex closes five of its faces.
       uint32_t q = dd;
-      for (int k = 0; k < 3; ++k, q = f.rotate(q)) consider(f, OpKind::close5, q, ideal_only, best);
+      for (int k = 0; k < 3; ++k, q = f.rotate(q)) consider(f, OpKind::close5, q, io, m, best);
     }
-    if (r == 1 || !ideal_only) {
-      consider(f, OpKind::blind, dd, ideal_only, best);
-      consider(f, OpKind::cap, dd, ideal_only, best);
-      if (f.remaining((dd & ~3u) | ((dd + 2) & 3)) == 1 || !ideal_only)
-        consider(f, OpKind::strip, dd, ideal_only, best);
+    if (r == 1 || !io) {
+      consider(f, OpKind::blind, dd, io, m, best);
+      consider(f, OpKind::cap, dd, io, m, best);
+      if (f.remaining((dd & ~3u) | ((dd + 2) & 3)) == 1 || !io)
+        consider(f, OpKind::strip, dd, io, m, best);
     }
-    consider(f, OpKind::ring, dd, ideal_only, best);
-    if (!ideal_only) consider(f, OpKind::pillow, dd, false, best);
+    consider(f, OpKind::ring, dd, io, m, best);
+    if (!io) consider(f, OpKind::pillow, dd, false, m, best);
   }
   return best;
 }
+
+// ---- Look-ahead search on copies of a small stuck front -----------------------------------
+//
+// Best-first over front states: a state is stored as (parent, operation) and rebuilt by
+// replaying its path on a copy of the root, so a state costs 16 bytes; states equal up to the
+// order of their operations are visited once (Front::canonical_hash). The cost of a path is its
+// hexes plus a heavy price per wedge; states are taken by cost + front size, so the search
+// prefers short closings of small fronts. Deterministic: ties go to the older state.
+
+struct SearchNode {
+  uint32_t parent;
+  Op op;
+  float cost;
+  float key;
+};
+
+class FrontSearch {
+ public:
+  explicit FrontSearch(Alloc& a)
+      : alloc_(a), nodes_(a), heap_(a), table_(a), root_(a), cur_(a), child_(a), cs_(a), ops_(a),
+        path_(a) {}
+
+  struct Limits {
+    uint32_t budget = 0;      // states expanded at most
+    uint32_t max_front = 0;   // children with a larger front are not kept
+    bool wedges = false;      // wedge operations allowed
+    float wedge_cost = 4;     // price of one wedge, in hexes
+    float front_weight = 5;   // weight of the front size in the order states are taken
+    // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
+    // with *timed_out set.
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  };
+  bool timed_out = false;
+
+  // Searches for operations emptying `root`; on success `out` holds them in order.
+  Status run(const Front& root, const Limits& lim, Vec<Op>& out, bool* found, size_t* expanded,
+             Diag& d) {
+    *found = false;
+    *expanded = 0;
+    nodes_.clear();
+    heap_.clear();
+    STC_TRY(root_.copy_from(root, d));
+    root_.touched().clear();
+    if (!table_.assign(size_t(1) << 16, 0)) return oom(d);
+    used_ = 0;
+    if (!nodes_.push_back(SearchNode{kNone, Op{}, 0, float(root.num_front_quads())}) ||
+        !heap_.push_back(0))
+      return oom(d);
+    if (!insert(root_.canonical_hash(cs_))) return oom(d);
+    const auto later = [this](uint32_t a, uint32_t b) {
+      const SearchNode &x = nodes_[a], &y = nodes_[b];
+      return x.key != y.key ? x.key > y.key : a > b;
+    };
+    timed_out = false;
+    while (!heap_.empty() && *expanded < lim.budget) {
+      if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
+        timed_out = true;
+        return Status::ok;
+      }
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const uint32_t s = heap_.back();
+      heap_.pop_back();
+      STC_TRY(replay(s, cur_, d));
+      ++*expanded;
+      STC_TRY(candidates(cur_, lim));
+      for (const Op& op : ops_) {
+        const OpEffect fx = cur_.check(op);
+        if (fx.refusal != Refusal::ok) continue;
+        if (cur_.num_front_quads() + fx.front_change > lim.max_front) continue;
+        STC_TRY(child_.copy_from(cur_, d));
+        const size_t w0 = child_.wedges().size(), h0 = child_.stats().hexes;
+        if (child_.apply(op, nullptr, d) != Status::ok) {
+          d.clear();
+          continue;
+        }
+        child_.touched().clear();
+        if (getenv("STC_WEAVE_VALIDATE_SEARCH") && child_.validate(d) != Status::ok) {
+          fprintf(stderr, "search: %s at dart %u broke the front: %s\n", op_name(op.kind), op.dart,
+                  d.message());
+          for (uint32_t q = 0; q < cur_.num_quad_slots(); ++q)
+            if (cur_.quad_alive(q))
+              fprintf(stderr, "  q%u (%u %u %u %u)\n", q, cur_.quad(q).n[0].idx(), cur_.quad(q).n[1].idx(),
+                      cur_.quad(q).n[2].idx(), cur_.quad(q).n[3].idx());
+          cur_.debug_fold(op);
+          return d.fail(Status::weave_failed, "search broke the front");
+        }
+        const float cost = nodes_[s].cost + float(child_.stats().hexes - h0) +
+                           lim.wedge_cost * float(child_.wedges().size() - w0);
+        if (child_.num_front_quads() == 0) {
+          // Closed: the path to s, then op.
+          out.clear();
+          STC_TRY(path_to(s));
+          for (size_t k = path_.size(); k-- > 0;)
+            if (!out.push_back(path_[k])) return oom(d);
+          if (!out.push_back(op)) return oom(d);
+          *found = true;
+          return Status::ok;
+        }
+        if (!insert(child_.canonical_hash(cs_))) continue;  // seen (or table full)
+        const uint32_t id = static_cast<uint32_t>(nodes_.size());
+        const float key = cost + lim.front_weight * float(child_.num_front_quads());
+        if (!nodes_.push_back(SearchNode{s, op, cost, key}) ||
+            !heap_.push_back(id))
+          return oom(d);
+        std::push_heap(heap_.begin(), heap_.end(), later);
+      }
+    }
+    return Status::ok;
+  }
+
+ private:
+  static Status oom(Diag& d) { return d.fail(Status::out_of_memory, "out of memory in the weave search"); }
+
+  // Open addressing set of state hashes (0 is the empty slot); false when present or full.
+  bool insert(uint64_t h) {
+    if (h == 0) h = 1;
+    if (2 * (used_ + 1) > table_.size()) {
+      Vec<uint64_t> old(alloc_);
+      old.swap(table_);
+      if (!table_.assign(old.size() * 2, 0)) return false;
+      used_ = 0;
+      for (uint64_t x : old)
+        if (x) (void)insert(x);
+    }
+    const size_t mask = table_.size() - 1;
+    for (size_t i = size_t(h) & mask;; i = (i + 1) & mask) {
+      if (table_[i] == h) return false;
+      if (table_[i] == 0) {
+        table_[i] = h;
+        ++used_;
+        return true;
+      }
+    }
+  }
+
+  Status path_to(uint32_t s) {
+    path_.clear();
+    for (uint32_t x = s; nodes_[x].parent != kNone; x = nodes_[x].parent)
+      if (!path_.push_back(nodes_[x].op)) return Status::out_of_memory;
+    return Status::ok;
+  }
+
+  Status replay(uint32_t s, Front& f, Diag& d) {
+    if (path_to(s) != Status::ok) return oom(d);
+    STC_TRY(f.copy_from(root_, d));
+    for (size_t k = path_.size(); k-- > 0;) STC_TRY(f.apply(path_[k], nullptr, d));
+    f.touched().clear();
+    return Status::ok;
+  }
+
+  Status candidates(const Front& f, const Limits& lim) {
+    ops_.clear();
+    static const OpKind kinds[] = {OpKind::glue,  OpKind::close5, OpKind::cap,   OpKind::ring,
+                                   OpKind::cross, OpKind::strip,  OpKind::blind, OpKind::pillow};
+    for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
+      if (!f.quad_alive(q)) continue;
+      for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t dart = 4 * q + i;
+        for (OpKind k : kinds) {
+          if (k == OpKind::cross && f.node_dart(f.quad(q).n[i]) != dart) continue;
+          if (!ops_.push_back(Op{k, dart})) return Status::out_of_memory;
+        }
+        // Wedges only as the paper forms them: a join that folds a whisker onto itself.
+        if (lim.wedges && !ops_.push_back(Op{OpKind::wedge_glue, dart})) return Status::out_of_memory;
+      }
+    }
+    if (2 * f.num_front_quads() <= lim.max_front && !ops_.push_back(Op{OpKind::layer, kNoDart}))
+      return Status::out_of_memory;
+    return Status::ok;
+  }
+
+  Alloc& alloc_;
+  Vec<SearchNode> nodes_;
+  Vec<uint32_t> heap_;
+  Vec<uint64_t> table_;
+  size_t used_ = 0;
+  Front root_, cur_, child_;
+  CanonScratch cs_;
+  Vec<Op> ops_, path_;
+};
 
 double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -172,7 +375,8 @@ class Weaver {
  public:
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
-        front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_) {}
+        front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
+        search_(alloc_), plan_(alloc_), stamp_(alloc_) {}
 
   Status run();
 
@@ -182,7 +386,14 @@ class Weaver {
   Status refresh_touched();
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
+  Status search_close(bool wedges, bool* found);
   Status finish();
+  Status time_limit() {
+    return d_.fail(Status::limit_exceeded,
+                   "time limit of %g s reached after %zu hexes with %zu front quads left",
+                   opt_.max_seconds, out_.hex_nodes.size(), front_.num_front_quads());
+  }
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
 
   const Mesh& m_;
   const WeaveOptions& opt_;
@@ -196,10 +407,15 @@ class Weaver {
   Vec<uint32_t> parent_;  // union-find over all nodes made by every volume's front
   Vec<Vec3> pos_;
   Vec<NodeId> scratch_;
+  FrontSearch search_;
+  Vec<Op> plan_;
   uint64_t steps_ = 0, max_steps_ = 0;
   double estimate_ = 1;    // estimated hexes of all volumes, for the progress fraction
   size_t hexes_before_ = 0;
   uint64_t next_progress_ = 0;
+  EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
+  Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
+  uint32_t stamp_now_ = 0;
 };
 
 Status Weaver::progress(bool force) {
@@ -223,6 +439,7 @@ Status Weaver::step(Op op) {
                    (unsigned long long)max_steps_, front_.num_front_quads(),
                    out_.hex_nodes.size());
   STC_TRY(front_.apply(op, &out_, d_));
+  if ((steps_ & 255) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
   if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes)
     return d_.fail(Status::limit_exceeded, "the weave needs more than max_hexes = %zu hexes",
                    opt_.max_hexes);
@@ -255,9 +472,13 @@ Status Weaver::refresh_touched() {
     }
   }
   t.clear();
-  if (!queue_.grow(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
+  if (!queue_.grow(front_.num_nodes()) || !stamp_.resize(front_.num_nodes(), 0))
+    return d_.fail(Status::out_of_memory, "out of memory");
+  ++stamp_now_;
   for (NodeId v : scratch_) {
-    const Candidate c = evaluate(front_, v, true);
+    if (stamp_[v.idx()] == stamp_now_) continue;  // each node once per refresh
+    stamp_[v.idx()] = stamp_now_;
+    const Candidate c = evaluate(front_, v, queue_mode_);
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
@@ -287,35 +508,93 @@ Status Weaver::stuck_failure(uint32_t c) {
                  c + 1, front_.num_front_quads(), out_.hex_nodes.size(), buf);
 }
 
+Status Weaver::search_close(bool wedges, bool* found) {
+  FrontSearch::Limits lim;
+  // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
+  // the greedy left, and the pass with wedges usually closes it within a few hundred states.
+  lim.budget = wedges ? opt_.search_states : opt_.search_states / 10;
+  if (const char* e = getenv("STC_SEARCH_BUDGET")) lim.budget = uint32_t(atol(e));
+  lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
+  lim.wedges = wedges;
+  size_t expanded = 0;
+  lim.deadline = deadline_;
+  STC_TRY(search_.run(front_, lim, plan_, found, &expanded, d_));
+  if (search_.timed_out) return time_limit();
+  rep_.searches++;
+  rep_.search_states += expanded;
+  if (getenv("STC_WEAVE_TRACE")) {
+    fprintf(stderr, "search (wedges %d) front %zu: %s after %zu states:", wedges,
+            front_.num_front_quads(), *found ? "found" : "not found", expanded);
+    if (*found)
+      for (const Op& o : plan_) fprintf(stderr, " %s", op_name(o.kind));
+    fprintf(stderr, "\n");
+  }
+  return Status::ok;
+}
+
 Status Weaver::weave_volume(uint32_t c) {
   const SurfaceComponent& comp = info_.comps[c];
   const uint32_t first_new = static_cast<uint32_t>(parent_.size());
   STC_TRY(front_.init(m_, info_.adj.data(), info_.comp_quads.data() + comp.first, comp.count,
                       first_new, static_cast<uint32_t>(out_.hex_nodes.size()), BlockId(c), d_));
   if (!queue_.reset(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
+  if (comp.count <= opt_.search_start_front && opt_.search_states) {
+    // A small volume is closed by the search from the start: the greedy's choices on a tiny
+    // irregular surface mostly make it harder.
+    bool found = false;
+    STC_TRY(search_close(false, &found));
+    if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found));
+    if (found)
+      for (const Op& o : plan_) {
+        STC_TRY(step(o));
+        if (getenv("STC_WEAVE_DUPS") && front_.debug_duplicate_face() >= 0)
+          fprintf(stderr, "duplicate face after %s at dart %u\n", op_name(o.kind), o.dart);
+      }
+    front_.touched().clear();
+  }
   for (uint32_t k = 0; k < comp.count; ++k)
     for (int i = 0; i < 4; ++i)
       if (!front_.touched().push_back(m_.quads[QuadId(info_.comp_quads[comp.first + k])].n[i]))
         return d_.fail(Status::out_of_memory, "out of memory");
   STC_TRY(refresh_touched());
+  int searches_left = 8;
+  // A front that grows past this has met no closing: no more placements that grow it.
+  const size_t growth_cap = (comp.count > 64 ? comp.count : 64) * 3 / 2;
+  queue_mode_ = EvalMode{};
   while (front_.num_front_quads() > 0) {
+    const bool growth_ok = front_.num_front_quads() < growth_cap;
+    if (growth_ok != queue_mode_.allow_growth) queue_mode_.allow_growth = growth_ok;
     uint32_t v;
     Op op;
     bool have = false;
     while (queue_.pop(&v, &op)) {
-      // The entry may be stale only if the node changed without being refreshed; re-check.
-      const OpEffect fx = front_.check(op);
-      if (fx.refusal == Refusal::ok && ideal(op.kind, fx)) {
+      // Entries are refreshed after every operation, but re-evaluate: the popped node's best
+      // operation is applied when it still has the score it was queued with, and requeued
+      // with its new score otherwise (the state does not change meanwhile, so this ends).
+      const Candidate cnd = evaluate(front_, NodeId(v), queue_mode_);
+      if (cnd.op.kind == OpKind::none) continue;
+      if (cnd.op.kind == op.kind && cnd.op.dart == op.dart) {
         have = true;
         break;
       }
-      const Candidate cnd = evaluate(front_, NodeId(v), true);
-      if (cnd.op.kind != OpKind::none && !queue_.set(v, cnd.score, cnd.op))
-        return d_.fail(Status::out_of_memory, "out of memory");
+      if (!queue_.set(v, cnd.score, cnd.op)) return d_.fail(Status::out_of_memory, "out of memory");
     }
     if (!have && getenv("STC_WEAVE_STOP_STUCK")) {
       fprintf(stderr, "stuck: %zu front quads, %zu hexes\n", front_.num_front_quads(), out_.hex_nodes.size());
       return stuck_failure(c);
+    }
+    if (!have && front_.num_front_quads() <= opt_.search_max_front && opt_.search_states &&
+        searches_left > 0) {
+      // A small stuck front: look ahead on copies, wedge-free first.
+      --searches_left;
+      bool found = false;
+      STC_TRY(search_close(false, &found));
+      if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found));
+      if (found) {
+        for (const Op& o : plan_) STC_TRY(step(o));
+        STC_TRY(refresh_touched());
+        continue;
+      }
     }
     if (!have) {
       // No ideal operation anywhere: the best valid one over the whole front.
@@ -325,7 +604,11 @@ Status Weaver::weave_volume(uint32_t c) {
         for (int i = 0; i < 4; ++i) {
           const NodeId u = front_.quad(q).n[i];
           if (front_.node_dart(u) != 4 * q + uint32_t(i)) continue;  // each node once
-          const Candidate cnd = evaluate(front_, u, false);
+          EvalMode full;
+          full.ideal_only = false;
+          full.allow_growth = growth_ok;
+          full.allow_wedges = opt_.allow_wedges;
+          const Candidate cnd = evaluate(front_, u, full);
           if (cnd.score < best.score) best = cnd;
         }
       }
@@ -352,7 +635,7 @@ Status Weaver::weave_volume(uint32_t c) {
   rep_.merges += st.merges;
   rep_.wedges += st.wedges;
   rep_.blind_created += st.blind_chords;
-  for (int k = 0; k < 10; ++k) rep_.by_kind[k] += st.by_kind[k];
+  for (int k = 0; k < kOpKinds; ++k) rep_.by_kind[k] += st.by_kind[k];
   return progress(true);
 }
 
@@ -388,8 +671,14 @@ Status Weaver::finish() {
     w.blade_apex = NodeId(id[root(w.blade_apex.idx())]);
     for (NodeId& e : w.blade_ends) e = NodeId(id[root(e.idx())]);
   }
-  STC_TRY(build_dual(out_, d_));
-  if (opt_.check_result) STC_TRY(check_stc(out_, 0, d_));
+  // With wedges the dual is built and checked by the wedge module (their z faces are open).
+  if (rep_.wedge_records.empty()) {
+    STC_TRY(build_dual(out_, d_));
+    if (opt_.check_result) STC_TRY(check_stc(out_, 0, d_));
+  } else {
+    STC_TRY(build_wedge_dual(out_, d_));
+    if (opt_.check_result) STC_TRY(check_wedge_state(out_, d_));
+  }
   const DualIndex& du = out_.dual;
   rep_.hexes = out_.hex_nodes.size();
   rep_.nodes = out_.node_xyz.size();
@@ -404,6 +693,9 @@ Status Weaver::finish() {
 }
 
 Status Weaver::run() {
+  if (opt_.max_seconds > 0)
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::microseconds(int64_t(opt_.max_seconds * 1e6));
   STC_TRY(check_surface(m_, info_, d_));
   out_.clear();
   if (!out_.node_xyz.copy_from(m_.xyz) || !out_.quad_nodes.copy_from(m_.quads) ||

@@ -24,12 +24,19 @@ struct WeaveOptions {
   uint64_t max_steps = 0;
   // Bound on hexes (0: none). Reaching it is limit_exceeded.
   size_t max_hexes = 0;
+  // Bound on wall-clock seconds of the whole weave (0: none), checked between operations and
+  // between the states of a search. Reaching it is limit_exceeded.
+  double max_seconds = 0;
   // Form wedges (a whisker glued to itself, Section 4) when no other operation is valid.
   bool allow_wedges = true;
   // Budget of front states the look-ahead search may visit per stuck volume (0: no search).
   uint32_t search_states = 20000;
   // A stuck front of at most this many quads is handed to the search.
   uint32_t search_max_front = 64;
+  // A volume of at most this many surface quads is closed by the search from the start (the
+  // greedy's choices on a tiny irregular surface mostly make it harder); larger ones, boxes
+  // among them, start greedy.
+  uint32_t search_start_front = 24;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Run check_stc on the result before returning.
@@ -47,7 +54,7 @@ struct WeaveReport {
   size_t merges = 0;         // joins of whiskers adjacent on one sheet (two sheets merged)
   size_t wedges = 0;         // whiskers glued to themselves (Section 4)
   size_t blind_created = 0;  // blind chords started by blind/pillow placements
-  size_t by_kind[10] = {};   // operations applied, indexed by OpKind
+  size_t by_kind[kOpKinds] = {};  // operations applied, indexed by OpKind
   size_t steps = 0;          // operations applied, including those replayed from searches
   size_t searches = 0;       // stuck fronts handed to the search
   size_t search_states = 0;  // states the searches visited

@@ -1,0 +1,118 @@
+// Whisker Weaving on every shared surface (plantri c3_*, odd_*, gmsh): per surface the status,
+// hexes, sheets, chords, wedges and time, validated; the success rate is printed and each
+// surface is its own CHECK, so the failures are listed by name.
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "stc/io/surface_io.h"
+#include "stc/weave/weave.h"
+#include "stc/wedge/wedge.h"
+#include "tests/support/weave_surfaces.h"
+
+namespace {
+
+struct Outcome {
+  std::string name;
+  stc::Status status = stc::Status::ok;
+  std::string message;
+  stc::WeaveReport rep;
+  double seconds = 0;
+};
+
+Outcome weave_file(const std::string& path, double max_seconds) {
+  Outcome o;
+  o.name = weave_test::base_name(path);
+  stc::Mesh m;
+  stc::Diag d;
+  o.status = stc::read_obj(path.c_str(), m, d);
+  if (o.status != stc::Status::ok) {
+    o.message = d.message();
+    return o;
+  }
+  stc::WeaveOptions opt;
+  opt.max_seconds = max_seconds;
+  opt.check_result = true;
+  opt.validate_each_step = getenv("STC_SURVEY_VALIDATE") != nullptr;
+  stc::Stc s;
+  const auto t0 = std::chrono::steady_clock::now();
+  o.status = stc::weave(m, opt, s, o.rep, d);
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.status != stc::Status::ok) o.message = d.message();
+  return o;
+}
+
+double survey_seconds() {
+  const char* e = getenv("STC_SURVEY_SECONDS");
+  return e ? atof(e) : 20.0;
+}
+
+void print(const Outcome& o) {
+  printf("%-22s %-26s hexes %6zu sheets %4zu chords %5zu blind %4zu wedges %3zu searches %zu "
+         "%.3f s%s%s\n",
+         o.name.c_str(), stc::status_name(o.status), o.rep.hexes, o.rep.sheets, o.rep.chords,
+         o.rep.blind_chords, o.rep.wedges, o.rep.searches, o.seconds,
+         o.message.empty() ? "" : "  ", o.message.substr(0, 160).c_str());
+  fflush(stdout);
+}
+
+void survey(const std::vector<std::string>& files, const char* what) {
+  size_t ok = 0, largest = 0;
+  std::string largest_name;
+  for (const std::string& f : files) {
+    const Outcome o = weave_file(f, survey_seconds());
+    print(o);
+    CHECK_MESSAGE(o.status == stc::Status::ok, o.name << ": " << stc::status_name(o.status) << " "
+                                                      << o.message);
+    if (o.status == stc::Status::ok) {
+      ++ok;
+      if (o.rep.hexes > largest) {
+        largest = o.rep.hexes;
+        largest_name = o.name;
+      }
+    }
+  }
+  printf("%s: %zu of %zu woven into a validated STC (largest: %s, %zu hexes)\n", what, ok,
+         files.size(), largest_name.c_str(), largest);
+}
+
+}  // namespace
+
+TEST_CASE("every plantri c3 surface weaves into a validated STC") {
+  const auto files = weave_test::list_files(STC_SHARED_DIR "/surfaces/plantri", "c3_", ".obj");
+  if (files.empty()) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  CHECK(files.size() == 74);
+  survey(files, "plantri c3");
+}
+
+// The greedy and the bounded search do not close these fronts yet (see the issue): the test
+// lists each failure and its status but does not fail the suite.
+TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()) {
+  const auto files = weave_test::list_files(STC_SHARED_DIR "/surfaces/gmsh", "", ".obj");
+  if (files.empty()) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  survey(files, "gmsh");
+}
+
+TEST_CASE("every odd plantri surface is refused with the parity error") {
+  const auto files = weave_test::list_files(STC_SHARED_DIR "/surfaces/plantri", "odd_", ".obj");
+  if (files.empty()) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  for (const std::string& f : files) {
+    const Outcome o = weave_file(f, 5);
+    print(o);
+    CHECK_MESSAGE(o.status == stc::Status::odd_quad_count, o.name << ": " << o.message);
+    CHECK_MESSAGE(o.message.find("quads") != std::string::npos, o.message);
+  }
+}
