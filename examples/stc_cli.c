@@ -3,16 +3,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "stc/stc.h"
 
 static const char* kUsage =
     "usage: stc <command> [args]\n"
-    "  stc convert IN OUT.exo [--netcdf4] [--force] [--dual-vars]\n"
-    "        read IN (Exodus II, OBJ, OFF) and write it as Exodus II\n"
+    "  stc convert IN OUT.exo [--netcdf4] [--force] [--dual-vars] [--quality-vars]\n"
+    "        [--summary-info]   read IN (Exodus II, OBJ, OFF) and write it as Exodus II;\n"
+    "        element variables sheet_1..3, chord_1..3 / scaled_jacobian, \"stc:\" info records\n"
     "  stc weave SURFACE -o OUT.exo [--json] [--force] [--netcdf4] [--no-smooth]\n"
-    "        [--max-seconds S] [--validate-each-step]\n"
+    "        [--max-seconds S] [--validate-each-step] [--resolve auto|collapse|drive|none]\n"
+    "        [--preserve-surface] [--surface-out SURFACE.obj]\n"
     "        Whisker Weaving of a closed quad surface into a hex mesh, smoothed, checked, written\n"
+    "        with sheet_1..3, chord_1..3, scaled_jacobian and \"stc:\" info records\n"
     "  stc coarsen MESH.exo --face ELEM:SIDE -o OUT.exo [--json] [--force]\n"
     "        collapse a face and the wedge it forms along its base chord\n"
     "  stc refine MESH.exo --edges N1,N2,N3 [--direction straight|left|right] -o OUT.exo\n"
@@ -113,7 +117,8 @@ static void json_string(const char* s) {
 }
 
 static int cmd_convert(stc_context* ctx, int argc, char** argv) {
-  static const char* const known[] = {"--netcdf4", "--force", "--dual-vars", NULL};
+  static const char* const known[] = {"--netcdf4", "--force", "--dual-vars", "--quality-vars",
+                                      "--summary-info", NULL};
   if (!check_flags(argc, argv, known)) return 2;
   const char* in = positional(argc, argv, 0, NULL);
   const char* out = positional(argc, argv, 1, NULL);
@@ -126,6 +131,8 @@ static int cmd_convert(stc_context* ctx, int argc, char** argv) {
   o.netcdf4 = has_flag(argc, argv, "--netcdf4");
   o.overwrite = has_flag(argc, argv, "--force");
   o.dual_variables = has_flag(argc, argv, "--dual-vars");
+  o.quality_variables = has_flag(argc, argv, "--quality-vars");
+  o.summary_info = has_flag(argc, argv, "--summary-info"); /* no weave report: history "unknown" */
   s = stc_write_exodus(ctx, out, &o);
   if (s != STC_OK) return report(ctx, s, "convert");
   stc_mesh_info mi;
@@ -286,10 +293,25 @@ static int progress_quiet(void* user, double fraction, size_t hexes) {
   return 0;
 }
 
+/* With --json, a failure after weaving (smoothing, the validator, writing, the final check)
+ * still prints one JSON object, so that stdout is valid JSON whatever happens. */
+static int weave_failed_after(stc_context* ctx, int json, const char* in, const char* stage,
+                              stc_status s) {
+  if (json) {
+    printf("{\"surface\": ");
+    json_string(in);
+    printf(", \"status\": \"%s\", \"stage\": \"%s\", \"message\": ", stc_status_name(s), stage);
+    json_string(stc_errmsg(ctx));
+    printf("}\n");
+  }
+  return report(ctx, s, "weave");
+}
+
 static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   static const char* const known[] = {"-o", "--json", "--force", "--netcdf4", "--no-smooth",
-                                      "--max-seconds", "--validate-each-step", NULL};
-  static const char* const valued[] = {"-o", "--max-seconds", NULL};
+                                      "--max-seconds", "--validate-each-step", "--resolve",
+                                      "--preserve-surface", "--surface-out", NULL};
+  static const char* const valued[] = {"-o", "--max-seconds", "--resolve", "--surface-out", NULL};
   for (int i = 0; i < argc; ++i)
     if (strncmp(argv[i], "--", 2) == 0 || strcmp(argv[i], "-o") == 0) {
       int ok = 0;
@@ -324,6 +346,16 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     wo.max_seconds = strtod(ms, &end);
     if (!end || *end || wo.max_seconds < 0) return usage_error("--max-seconds needs a number >= 0");
   }
+  const char* rs = flag_value(argc, argv, "--resolve");
+  if (rs) {
+    if (strcmp(rs, "auto") == 0) wo.resolve = STC_RESOLVE_DRIVE_THEN_COLLAPSE;
+    else if (strcmp(rs, "collapse") == 0) wo.resolve = STC_RESOLVE_COLLAPSE;
+    else if (strcmp(rs, "drive") == 0) wo.resolve = STC_RESOLVE_DRIVE;
+    else if (strcmp(rs, "none") == 0) wo.resolve = STC_RESOLVE_NONE;
+    else return usage_error("--resolve takes auto, collapse, drive or none");
+  }
+  wo.preserve_surface = has_flag(argc, argv, "--preserve-surface");
+  const char* surface_out = flag_value(argc, argv, "--surface-out");
   stc_status s = stc_read_mesh(ctx, in, STC_FORMAT_AUTO);
   if (s != STC_OK) return report(ctx, s, "weave");
   stc_weave_report wr;
@@ -346,24 +378,47 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   const int smooth = !has_flag(argc, argv, "--no-smooth");
   if (smooth) {
     s = stc_smooth(ctx, NULL, &sr);
-    if (s != STC_OK) return report(ctx, s, "weave");
+    if (s != STC_OK) return weave_failed_after(ctx, json, in, "smooth", s);
   }
   s = stc_check(ctx);
-  if (s != STC_OK) return report(ctx, s, "weave");
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "validate", s);
   stc_write_options o;
   memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
   o.netcdf4 = has_flag(argc, argv, "--netcdf4");
   o.overwrite = has_flag(argc, argv, "--force");
   o.dual_variables = 1;
+  o.quality_variables = 1;
+  o.summary_info = 1;
+  o.weave_report = &wr; /* read during the call only */
   o.title = "stc weave";
   s = stc_write_exodus(ctx, out, &o);
-  if (s != STC_OK) return report(ctx, s, "weave");
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s);
+  /* The boundary the mesh must have: the input, or the surface as wedge resolution left it
+   * (written with --surface-out, else to a temporary file beside the output). */
+  const char* check_surface = in;
+  char tmp_surface[4200];
+  tmp_surface[0] = 0;
+  if (surface_out) {
+    s = stc_write_boundary_obj(ctx, surface_out, o.overwrite);
+    if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s);
+  }
+  if (wr.surface_changed) {
+    if (surface_out) {
+      check_surface = surface_out;
+    } else {
+      snprintf(tmp_surface, sizeof tmp_surface, "%s.surface.%ld.obj", out, (long)getpid());
+      s = stc_write_boundary_obj(ctx, tmp_surface, 1);
+      if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s);
+      check_surface = tmp_surface;
+    }
+  }
   stc_mesh_check mc;
   memset(&mc, 0, sizeof mc);
   mc.struct_size = sizeof mc;
-  s = stc_check_mesh_file(ctx, out, in, &mc);
-  if (s != STC_OK) return report(ctx, s, "weave");
+  s = stc_check_mesh_file(ctx, out, check_surface, &mc);
+  if (tmp_surface[0]) remove(tmp_surface);
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "check", s);
   if (json) {
     printf("{\"surface\": ");
     json_string(in);
@@ -376,6 +431,22 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
            wr.volumes, wr.hexes, wr.nodes, wr.chords, wr.open_chords, wr.blind_chords,
            wr.sheets, wr.seams, wr.merges, wr.wedges_formed, wr.blind_created, wr.steps,
            wr.searches, wr.seconds);
+    /* The same figures as the file's "stc:" info records. */
+    printf(", \"wedges_resolved\": %zu, \"degree2_removed\": %zu, \"surface_changed\": %s",
+           wr.wedges_collapsed + wr.wedges_driven + wr.wedges_met, wr.degree2_removed,
+           wr.surface_changed ? "true" : "false");
+    printf(", \"resolution\": {\"wedges_collapsed\": %zu, \"wedges_driven\": %zu, "
+           "\"wedges_met\": %zu, \"loop_cases\": {\"split\": %zu, \"keep\": %zu, \"splice\": %zu}, "
+           "\"degree2_formed\": %zu, \"degree2_removed\": %zu, \"surface_quads_collapsed\": %zu, "
+           "\"surface_quads_opened\": %zu, \"input_quads_removed\": %zu, "
+           "\"boundary_quads_added\": %zu, \"surface_out\": ",
+           wr.wedges_collapsed, wr.wedges_driven, wr.wedges_met, wr.loop_cases[1],
+           wr.loop_cases[2], wr.loop_cases[3], wr.degree2_formed, wr.degree2_removed,
+           wr.surface_quads_collapsed, wr.surface_quads_opened, wr.surface_quads_removed,
+           wr.surface_quads_added);
+    if (surface_out) json_string(surface_out);
+    else printf("null");
+    printf("}");
     if (smooth)
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "
              "\"iterations\": %u, \"seconds\": %.6f}",
@@ -383,6 +454,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     printf(", \"mesh_valid\": %s, \"boundary_equals_surface\": %s, \"check\": ",
            mc.valid ? "true" : "false",
            (mc.has_surface && mc.input_quads_missing == 0 && mc.extra_boundary_quads == 0) ? "true" : "false");
+    printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     json_string(mc.message);
     printf(", \"min_scaled_jacobian\": %.17g, \"inverted_hexes\": %zu}\n",
            mc.min_scaled_jacobian, mc.inverted_hexes);

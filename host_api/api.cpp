@@ -406,12 +406,21 @@ Status write_current(stc_context* ctx, const char* path, const stc_write_options
   const size_t sheets = ctx->dual ? ctx->dual->dual.sheet_euler.size() : 0;
   const size_t chords = ctx->dual ? ctx->dual->dual.chord_flags.size() : 0;
   const stc_weave_report* wr = o.summary_info ? o.weave_report : nullptr;
+  if (wr && wr->struct_size < offsetof(stc_weave_report, wedges_collapsed))
+    return d.fail(Status::invalid_argument,
+                  "%s: not written: stc_write_options.weave_report has struct_size %zu, less "
+                  "than any stc_weave_report",
+                  path, wr->struct_size);
   if (wr && (wr->hexes != nh || wr->sheets != sheets || wr->chords != chords))
     return d.fail(Status::invalid_argument,
                   "%s: not written: stc_write_options.weave_report describes %zu hexes, %zu "
                   "sheets and %zu chords but the current mesh has %zu hexes, %zu sheets and %zu "
                   "chords: it is not the report of the weave that made this mesh",
                   path, wr->hexes, wr->sheets, wr->chords, nh, sheets, chords);
+  // The resolution fields were added to stc_weave_report later: a report from a caller built
+  // before them does not hold them, and the lines then say "unknown".
+  const bool wr_resolution =
+      wr && wr->struct_size >= offsetof(stc_weave_report, surface_changed) + sizeof(int);
   char lines[10][81];
   const char* info[10];
   size_t ni = 0;
@@ -428,15 +437,17 @@ Status write_current(stc_context* ctx, const char* path, const stc_write_options
     snprintf(lines[ni++], 81, "stc: hexes %zu", nh);
     snprintf(lines[ni++], 81, "stc: sheets %zu", sheets);
     snprintf(lines[ni++], 81, "stc: chords %zu", chords);
-    if (wr) {
-      // Weaving forms wedges but neither resolves them nor removes degree-2 2-cells, and the
-      // woven mesh's boundary is the input surface, node for node.
+    // The history, as the report of the weave that made the mesh tells it.
+    if (wr)
       snprintf(lines[ni++], 81, "stc: wedges formed %zu", wr->wedges_formed);
-      snprintf(lines[ni++], 81, "stc: wedges resolved 0");
-      snprintf(lines[ni++], 81, "stc: degree-2 2-cells removed 0");
-      snprintf(lines[ni++], 81, "stc: surface changed no");
-    } else {
+    else
       snprintf(lines[ni++], 81, "stc: wedges formed unknown");
+    if (wr_resolution) {
+      snprintf(lines[ni++], 81, "stc: wedges resolved %zu",
+               wr->wedges_collapsed + wr->wedges_driven + wr->wedges_met);
+      snprintf(lines[ni++], 81, "stc: degree-2 2-cells removed %zu", wr->degree2_removed);
+      snprintf(lines[ni++], 81, "stc: surface changed %s", wr->surface_changed ? "yes" : "no");
+    } else {
       snprintf(lines[ni++], 81, "stc: wedges resolved unknown");
       snprintf(lines[ni++], 81, "stc: degree-2 2-cells removed unknown");
       snprintf(lines[ni++], 81, "stc: surface changed unknown");
@@ -986,16 +997,22 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
   o.allow_wedges = 1;
+  // Callers built against 0.1 end before `resolve`: they get the defaults of the newer fields.
+  const size_t options_v1 = offsetof(stc_weave_options, resolve);
+  const size_t report_v1 = offsetof(stc_weave_report, wedges_collapsed);
   if (options) {
-    if (options->struct_size < sizeof(stc_weave_options))
+    if (options->struct_size < options_v1)
       return fail(ctx, Status::invalid_argument, "stc_weave_options.struct_size is too small");
-    o = *options;
+    memcpy(&o, options, options->struct_size < sizeof o ? options->struct_size : sizeof o);
+    o.struct_size = sizeof o;
   }
-  if (report && report->struct_size < sizeof(stc_weave_report))
+  if (report && report->struct_size < report_v1)
     return fail(ctx, Status::invalid_argument, "stc_weave_report.struct_size is too small");
   if (!has_mesh(ctx) || ctx->mesh->quads.empty())
     return fail(ctx, Status::no_mesh, "no quad surface loaded: load one with stc_load_surface or stc_read_mesh");
   if (o.max_seconds < 0) return fail(ctx, Status::invalid_argument, "max_seconds must be >= 0");
+  if (o.resolve < 0 || o.resolve > STC_RESOLVE_NONE)
+    return finish(ctx, ctx->diag.fail(Status::invalid_argument, "stc_weave_options.resolve = %d is not an stc_resolve_strategy", o.resolve));
 
   ProgressBridge bridge;
   bridge.host = o.progress;
@@ -1013,11 +1030,29 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   stc::Stc* woven = make<stc::Stc>(ctx->alloc);
   stc::Mesh* m = make<stc::Mesh>(ctx->alloc);
   stc::WeaveReport wr(ctx->alloc);
+  stc::ResolutionReport rr(ctx->alloc);
   Status st = (woven && m) ? Status::ok : ctx->diag.fail(Status::out_of_memory, "out of memory");
   if (st == Status::ok) st = stc::weave(*ctx->mesh, wo, *woven, wr, ctx->diag);
   if (st == Status::cancelled && bridge.timed_out)
     st = ctx->diag.fail(Status::limit_exceeded, "time limit of %g s reached after %zu hexes",
                         o.max_seconds, wr.hexes);
+  if (st == Status::ok && wr.wedges > 0) {
+    if (o.resolve == STC_RESOLVE_NONE) {
+      st = ctx->diag.fail(Status::unsupported,
+                          "weaving formed %zu wedges and stc_weave_options.resolve is "
+                          "STC_RESOLVE_NONE: a mesh with wedges is not a hex mesh",
+                          wr.wedges);
+    } else {
+      stc::ResolveOptions ro;
+      ro.strategy = o.resolve == STC_RESOLVE_COLLAPSE ? stc::ResolveStrategy::collapse_only
+                    : o.resolve == STC_RESOLVE_DRIVE  ? stc::ResolveStrategy::drive_only
+                                                      : stc::ResolveStrategy::drive_then_collapse;
+      ro.preserve_surface = o.preserve_surface != 0;
+      ro.wedge.validate = true;  // every step is checked and undone when invalid
+      st = stc::resolve_wedges(*woven, ro, rr, ctx->diag);
+      if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
+    }
+  }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);
   if (st != Status::ok) {
     destroy(ctx->alloc, woven);
@@ -1026,25 +1061,52 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   }
   adopt(ctx, m, woven);
   if (report) {
-    const size_t size = report->struct_size;
-    memset(report, 0, sizeof *report);
-    report->struct_size = size;
-    report->volumes = wr.volumes;
-    report->hexes = wr.hexes;
-    report->nodes = wr.nodes;
-    report->chords = wr.chords;
-    report->open_chords = wr.open_chords;
-    report->blind_chords = wr.blind_chords;
-    report->sheets = wr.sheets;
-    report->seams = wr.seams;
-    report->merges = wr.merges;
-    report->wedges_formed = wr.wedges;
-    report->blind_created = wr.blind_created;
-    report->steps = wr.steps;
-    report->searches = wr.searches;
-    report->seconds = wr.seconds;
+    const size_t size = report->struct_size < sizeof *report ? report->struct_size : sizeof *report;
+    stc_weave_report r;
+    memset(&r, 0, sizeof r);
+    r.struct_size = report->struct_size;
+    r.volumes = wr.volumes;
+    r.hexes = ctx->mesh->hexes.size();
+    r.nodes = ctx->mesh->xyz.size();
+    r.chords = ctx->dual->dual.num_chords();
+    r.sheets = ctx->dual->dual.num_sheets();
+    for (stc::ChordId ch : ctx->dual->dual.chord_flags.ids()) {
+      if (ctx->dual->dual.chord_flags[ch] & stc::kChordBlind) r.blind_chords++;
+      else r.open_chords++;
+    }
+    r.seams = wr.seams;
+    r.merges = wr.merges;
+    r.wedges_formed = wr.wedges;
+    r.blind_created = wr.blind_created;
+    r.steps = wr.steps;
+    r.searches = wr.searches;
+    r.seconds = wr.seconds;
+    r.wedges_collapsed = rr.collapsed;
+    r.wedges_driven = rr.driven;
+    r.wedges_met = rr.met;
+    for (int k = 0; k < 4; ++k) r.loop_cases[k] = rr.cases[k];
+    r.degree2_formed = rr.degree2_found;
+    r.degree2_removed = rr.degree2_removed;
+    r.surface_quads_collapsed = rr.quads_collapsed;
+    r.surface_quads_opened = rr.quads_opened;
+    r.surface_quads_removed = rr.quads_removed;
+    r.surface_quads_added = rr.quads_added;
+    r.surface_changed = rr.changes.empty() ? 0 : 1;
+    memcpy(report, &r, size);
   }
   return finish(ctx, Status::ok);
+}
+
+stc_status stc_write_boundary_obj(stc_context* ctx, const char* path, int overwrite) {
+  if (!ctx) return STC_ERROR_INVALID_ARGUMENT;
+  begin(ctx);
+  if (!path || !*path) return fail(ctx, Status::invalid_argument, "no output path");
+  if (!ctx->dual || !ctx->mesh)
+    return fail(ctx, Status::no_mesh, "no hex mesh with an STC: weave or load one first");
+  stc::Mesh b(ctx->alloc);
+  if (!b.xyz.copy_from(ctx->dual->node_xyz) || !b.quads.copy_from(ctx->dual->quad_nodes))
+    return fail(ctx, Status::out_of_memory, "out of memory copying the boundary");
+  return finish(ctx, stc::write_obj(path, b, overwrite != 0, ctx->diag));
 }
 
 static stc_status edit_current(stc_context* ctx, bool coarsen, uint32_t a, uint32_t b, uint32_t c,

@@ -66,3 +66,8 @@ if(TARGET stc_cli AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/meshes/hexvol_spher
     COMMAND sh -c "mkdir -p cli-out && \"$1\" coarsen \"$2\" --face 65:5 -o cli-out/coarse.exo --force && \"$1\" check cli-out/coarse.exo && \"$1\" refine \"$2\" --edges 768,3,769 -o cli-out/fine.exo --force && \"$1\" check cli-out/fine.exo"
             cli_coarsen_refine $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/meshes/hexvol_sphere.exo)
 endif()
+# Output readers (meshio, netCDF4, ParaView) and weave reliability (limits, determinism):
+# each in its own file so that they can grow independently.
+include(${CMAKE_CURRENT_SOURCE_DIR}/output_readers.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/weave_reliability.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/weave_surfaces.cmake OPTIONAL)

@@ -1,11 +1,15 @@
 // Tests of the Exodus II reader and writer: the shared meshio meshes, round trips (classic,
-// netCDF-4, SHELL4), every bad file with its status and named entity, and atomic writing.
+// netCDF-4, SHELL4), every bad file with its status and named entity, atomic writing, and the
+// scaled_jacobian variable and "stc:" info records of stc_write_exodus, read back with the
+// exodus C library.
 #include <dirent.h>
 #include <exodusII.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +22,7 @@
 #include <vector>
 
 #include "io_exodus/exodus_io.h"
+#include "stc/stc.h"
 
 using namespace stc;
 using stc::exo::read_exodus;
@@ -620,4 +625,359 @@ TEST_CASE("writing: existing files are kept, failures leave nothing behind") {
   r.w.mesh = &empty;
   CHECK(write_exodus(q.c_str(), r.w, d) == Status::empty_mesh);
   CHECK(list_dir(dir).size() == 2);
+}
+
+// ---- The scaled_jacobian element variable and the "stc:" info records, through the C API ------
+
+namespace {
+
+// Scaled Jacobian of a hex, computed here from its definition (stc/geom/quality.h): at corner c
+// the frame e_i = p[n_i] - p[c] towards its three edge neighbours, right-handed for a positive
+// Exodus HEX8; det(e1 e2 e3) / (|e1| |e2| |e3|); the minimum over the 8 corners.
+double sj_of(const double p[8][3]) {
+  static const int nb[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                               {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+  double worst = 1.0;
+  for (int c = 0; c < 8; ++c) {
+    double e[3][3], len[3];
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) e[i][k] = p[nb[c][i]][k] - p[c][k];
+      len[i] = std::sqrt(e[i][0] * e[i][0] + e[i][1] * e[i][1] + e[i][2] * e[i][2]);
+    }
+    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                       e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    worst = std::min(worst, det / (len[0] * len[1] * len[2]));
+  }
+  return worst;
+}
+
+// An n x n x n grid of unit cells sheared by x += shear * z, with node (1,1,1) moved by `bump`:
+// hexes away from that node are parallelepipeds with scaled Jacobian 1 / sqrt(1 + shear^2).
+struct ShearedGrid {
+  int n;
+  std::vector<double> xyz;
+  std::vector<uint32_t> hexes;
+  std::vector<bool> touches_bump;  // per hex: node (1,1,1) is a corner
+  ShearedGrid(int n_, double shear, const double bump[3]) : n(n_) {
+    const int m = n + 1;
+    for (int k = 0; k < m; ++k)
+      for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i) {
+          double p[3] = {i + shear * k, double(j), double(k)};
+          if (i == 1 && j == 1 && k == 1)
+            for (int c = 0; c < 3; ++c) p[c] += bump[c];
+          xyz.insert(xyz.end(), p, p + 3);
+        }
+    auto node = [m](int i, int j, int k) { return uint32_t(i + m * (j + m * k)); };
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const uint32_t h[8] = {node(i, j, k),         node(i + 1, j, k),
+                                 node(i + 1, j + 1, k), node(i, j + 1, k),
+                                 node(i, j, k + 1),     node(i + 1, j, k + 1),
+                                 node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+          hexes.insert(hexes.end(), h, h + 8);
+          touches_bump.push_back(i <= 1 && j <= 1 && k <= 1);
+        }
+  }
+  size_t num_nodes() const { return xyz.size() / 3; }
+  size_t num_hexes() const { return hexes.size() / 8; }
+  double sj(size_t h) const {
+    double p[8][3];
+    for (int c = 0; c < 8; ++c)
+      for (int k = 0; k < 3; ++k) p[c][k] = xyz[3 * hexes[8 * h + c] + k];
+    return sj_of(p);
+  }
+};
+
+// The element variables of a file, in order: name and values over all blocks (block order).
+struct FileVars {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;
+  std::vector<std::string> info;
+  int64_t num_elem = 0;
+};
+
+FileVars read_vars(const std::string& path) {
+  FileVars f;
+  int cws = 8, iows = 0;
+  float version = 0;
+  ex_opts(EX_DEFAULT);
+  const int id = ex_open(path.c_str(), EX_READ, &cws, &iows, &version);
+  REQUIRE(id >= 0);
+  f.num_elem = ex_inquire_int(id, EX_INQ_ELEM);
+  int nv = 0;
+  REQUIRE(ex_get_variable_param(id, EX_ELEM_BLOCK, &nv) >= 0);
+  if (nv > 0) {
+    std::vector<std::vector<char>> buf(nv, std::vector<char>(MAX_STR_LENGTH + 1, '\0'));
+    std::vector<char*> ptrs;
+    for (auto& b : buf) ptrs.push_back(b.data());
+    REQUIRE(ex_get_variable_names(id, EX_ELEM_BLOCK, nv, ptrs.data()) >= 0);
+    const int64_t nb = ex_inquire_int(id, EX_INQ_ELEM_BLK);
+    std::vector<int> ids(nb);
+    REQUIRE(ex_get_ids(id, EX_ELEM_BLOCK, ids.data()) >= 0);
+    for (int v = 0; v < nv; ++v) {
+      f.names.push_back(ptrs[v]);
+      std::vector<double> all;
+      for (int b : ids) {
+        ex_block blk;
+        memset(&blk, 0, sizeof blk);
+        blk.type = EX_ELEM_BLOCK;
+        blk.id = b;
+        REQUIRE(ex_get_block_param(id, &blk) >= 0);
+        std::vector<double> vals(blk.num_entry);
+        if (blk.num_entry)
+          REQUIRE(ex_get_var(id, 1, EX_ELEM_BLOCK, v + 1, b, blk.num_entry, vals.data()) >= 0);
+        all.insert(all.end(), vals.begin(), vals.end());
+      }
+      f.values.push_back(all);
+    }
+  }
+  const int ni = (int)ex_inquire_int(id, EX_INQ_INFO);
+  if (ni > 0) {
+    std::vector<std::vector<char>> buf(ni, std::vector<char>(MAX_LINE_LENGTH + 1, '\0'));
+    std::vector<char*> ptrs;
+    for (auto& b : buf) ptrs.push_back(b.data());
+    REQUIRE(ex_get_info(id, ptrs.data()) >= 0);
+    for (char* p : ptrs) f.info.push_back(p);
+  }
+  ex_close(id);
+  return f;
+}
+
+// The value of info record "stc: <key> <value>", or "" when there is none.
+std::string stc_fact(const FileVars& f, const std::string& key) {
+  const std::string prefix = "stc: " + key + " ";
+  std::string found;
+  int times = 0;
+  for (const std::string& line : f.info)
+    if (line.compare(0, prefix.size(), prefix) == 0 &&
+        line.find(' ', prefix.size()) == std::string::npos) {
+      found = line.substr(prefix.size());
+      ++times;
+    }
+  CHECK_MESSAGE(times <= 1, "info record 'stc: " << key << "' appears " << times << " times");
+  return found;
+}
+
+int var_index(const FileVars& f, const char* name) {
+  for (size_t i = 0; i < f.names.size(); ++i)
+    if (f.names[i] == name) return int(i);
+  return -1;
+}
+
+stc_write_options write_options() {
+  stc_write_options o;
+  memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("C API: scaled_jacobian and the stc: info records, read back with ex_get_var/ex_get_info") {
+  const std::string dir = test_dir("quality_var");
+  const double bump[3] = {0.25, -0.15, 0.2};
+  const double shear = 0.5;
+  ShearedGrid g(3, shear, bump);
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE_MESSAGE(stc_load_hex_mesh(ctx, g.num_nodes(), g.xyz.data(), g.num_hexes(),
+                                    g.hexes.data()) == STC_OK,
+                  stc_errmsg(ctx));
+  stc_dual_counts dc;
+  memset(&dc, 0, sizeof dc);
+  dc.struct_size = sizeof dc;
+  REQUIRE(stc_get_dual_counts(ctx, &dc) == STC_OK);
+
+  stc_write_options o = write_options();
+  o.dual_variables = 1;
+  o.quality_variables = 1;
+  o.summary_info = 1;
+  const std::string p = dir + "/sheared.exo";
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, p.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  const FileVars f = read_vars(p);
+  REQUIRE(f.num_elem == int64_t(g.num_hexes()));
+  const std::vector<std::string> want = {"sheet_1", "sheet_2", "sheet_3", "chord_1",
+                                         "chord_2", "chord_3", "scaled_jacobian"};
+  CHECK(f.names == want);
+  const int v = var_index(f, "scaled_jacobian");
+  REQUIRE(v >= 0);
+  REQUIRE(f.values[v].size() == g.num_hexes());
+  const double parallelepiped = 1.0 / std::sqrt(1.0 + shear * shear);
+  double lowest = 2;
+  size_t away = 0;
+  for (size_t h = 0; h < g.num_hexes(); ++h) {
+    const double got = f.values[v][h];
+    CHECK_MESSAGE(std::fabs(got - g.sj(h)) <= 1e-12, "hex " << h + 1);
+    if (!g.touches_bump[h]) {
+      CHECK_MESSAGE(std::fabs(got - parallelepiped) <= 1e-12, "hex " << h + 1);
+      ++away;
+    } else {
+      CHECK_MESSAGE(got < parallelepiped - 1e-3, "hex " << h + 1 << " is distorted by the bump");
+    }
+    lowest = std::min(lowest, got);
+  }
+  CHECK(away == 19);
+  // The figure `stc check` reports is the minimum of the variable.
+  stc_mesh_check mc;
+  memset(&mc, 0, sizeof mc);
+  mc.struct_size = sizeof mc;
+  REQUIRE(stc_check_mesh_file(ctx, p.c_str(), nullptr, &mc) == STC_OK);
+  CHECK(mc.min_scaled_jacobian == lowest);
+
+  // The summary records: mesh facts from the context, history unknown without a weave report.
+  CHECK(stc_fact(f, "hexes") == std::to_string(g.num_hexes()));
+  CHECK(stc_fact(f, "sheets") == std::to_string(dc.sheets));
+  CHECK(stc_fact(f, "chords") == std::to_string(dc.chords));
+  CHECK(dc.sheets == 9);   // 3 x 3 x 3 cells: 3 sheets along each axis
+  CHECK(dc.chords == 27);  // 9 chords along each axis
+  CHECK(stc_fact(f, "wedges formed") == "unknown");
+  CHECK(stc_fact(f, "wedges resolved") == "unknown");
+  CHECK(stc_fact(f, "degree-2 2-cells removed") == "unknown");
+  CHECK(stc_fact(f, "surface changed") == "unknown");
+
+  // Only the quality variable, no summary: no "stc:" records.
+  o = write_options();
+  o.quality_variables = 1;
+  const std::string pq = dir + "/quality_only.exo";
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, pq.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  const FileVars fq = read_vars(pq);
+  REQUIRE(fq.names == std::vector<std::string>{"scaled_jacobian"});
+  CHECK(fq.values[0] == f.values[v]);
+  for (const std::string& line : fq.info) CHECK(line.compare(0, 5, "stc: ") != 0);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("C API: stc_write_options from a caller built against the first, shorter struct") {
+  const std::string dir = test_dir("write_options_v1");
+  const double bump[3] = {0, 0, 0};
+  ShearedGrid g(2, 0.0, bump);
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE(stc_load_hex_mesh(ctx, g.num_nodes(), g.xyz.data(), g.num_hexes(), g.hexes.data()) ==
+          STC_OK);
+  // The old struct ends at title; what lies beyond its struct_size is not read, whatever it is.
+  stc_write_options o;
+  memset(&o, 0xff, sizeof o);
+  o.struct_size = offsetof(stc_write_options, quality_variables);
+  o.netcdf4 = 0;
+  o.overwrite = 0;
+  o.qa_timestamp = 0;
+  o.dual_variables = 1;
+  o.title = "old caller";
+  const std::string p = dir + "/old.exo";
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, p.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  const FileVars f = read_vars(p);
+  CHECK(f.names.size() == 6);
+  CHECK(var_index(f, "scaled_jacobian") == -1);
+  for (const std::string& line : f.info) CHECK(line.compare(0, 5, "stc: ") != 0);
+  // Shorter than the first version: refused, nothing written.
+  o.struct_size = offsetof(stc_write_options, quality_variables) - 1;
+  const std::string p2 = dir + "/short.exo";
+  CHECK(stc_write_exodus(ctx, p2.c_str(), &o) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(stc_errmsg(ctx), "struct_size") != nullptr);
+  CHECK(!file_exists(p2));
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("C API: a weave report gives the history records; another mesh's report is refused") {
+  const std::string dir = test_dir("weave_info");
+  // The surface of a 2 x 1 x 1 block of unit cubes (12 nodes, 10 quads, outward).
+  std::vector<double> xyz;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 3; ++i) xyz.insert(xyz.end(), {double(i), double(j), double(k)});
+  auto n = [](int i, int j, int k) { return uint32_t(i + 3 * (j + 2 * k)); };
+  std::vector<uint32_t> quads;
+  for (int i = 0; i < 2; ++i) {
+    quads.insert(quads.end(), {n(i, 0, 0), n(i, 1, 0), n(i + 1, 1, 0), n(i + 1, 0, 0)});  // z-
+    quads.insert(quads.end(), {n(i, 0, 1), n(i + 1, 0, 1), n(i + 1, 1, 1), n(i, 1, 1)});  // z+
+    quads.insert(quads.end(), {n(i, 0, 0), n(i + 1, 0, 0), n(i + 1, 0, 1), n(i, 0, 1)});  // y-
+    quads.insert(quads.end(), {n(i, 1, 0), n(i, 1, 1), n(i + 1, 1, 1), n(i + 1, 1, 0)});  // y+
+  }
+  quads.insert(quads.end(), {n(0, 0, 0), n(0, 0, 1), n(0, 1, 1), n(0, 1, 0)});  // x-
+  quads.insert(quads.end(), {n(2, 0, 0), n(2, 1, 0), n(2, 1, 1), n(2, 0, 1)});  // x+
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE(stc_load_surface(ctx, xyz.size() / 3, xyz.data(), quads.size() / 4, quads.data()) ==
+          STC_OK);
+  stc_weave_report wr;
+  memset(&wr, 0, sizeof wr);
+  wr.struct_size = sizeof wr;
+  REQUIRE_MESSAGE(stc_weave(ctx, nullptr, &wr) == STC_OK, stc_errmsg(ctx));
+  stc_mesh_info mi;
+  memset(&mi, 0, sizeof mi);
+  mi.struct_size = sizeof mi;
+  REQUIRE(stc_get_mesh_info(ctx, &mi) == STC_OK);
+  REQUIRE(mi.hexes == wr.hexes);
+
+  stc_write_options o = write_options();
+  o.quality_variables = 1;
+  o.summary_info = 1;
+  o.weave_report = &wr;
+  const std::string p = dir + "/woven.exo";
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, p.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  const FileVars f = read_vars(p);
+  CHECK(stc_fact(f, "hexes") == std::to_string(wr.hexes));
+  CHECK(stc_fact(f, "sheets") == std::to_string(wr.sheets));
+  CHECK(stc_fact(f, "chords") == std::to_string(wr.chords));
+  CHECK(stc_fact(f, "wedges formed") == std::to_string(wr.wedges_formed));
+  CHECK(stc_fact(f, "wedges resolved") ==
+        std::to_string(wr.wedges_collapsed + wr.wedges_driven + wr.wedges_met));
+  CHECK(stc_fact(f, "degree-2 2-cells removed") == std::to_string(wr.degree2_removed));
+  CHECK(stc_fact(f, "surface changed") == (wr.surface_changed ? "yes" : "no"));
+  // A box of two cubes weaves without wedges and keeps its surface.
+  CHECK(wr.wedges_formed == 0);
+  CHECK(wr.surface_changed == 0);
+  const int v = var_index(f, "scaled_jacobian");
+  REQUIRE(v >= 0);
+  REQUIRE(f.values[v].size() == wr.hexes);
+  // Each value is the scaled Jacobian of that hex as the C API returns the mesh.
+  std::vector<double> nodes(3 * mi.nodes);
+  std::vector<uint32_t> hexes(8 * mi.hexes);
+  size_t count = 0;
+  REQUIRE(stc_get_nodes(ctx, nodes.data(), mi.nodes, &count) == STC_OK);
+  REQUIRE(stc_get_hexes(ctx, hexes.data(), mi.hexes, &count) == STC_OK);
+  for (size_t h = 0; h < mi.hexes; ++h) {
+    double pts[8][3];
+    for (int c = 0; c < 8; ++c)
+      for (int k = 0; k < 3; ++k) pts[c][k] = nodes[3 * hexes[8 * h + c] + k];
+    CHECK_MESSAGE(std::fabs(f.values[v][h] - sj_of(pts)) <= 1e-12, "hex " << h + 1);
+  }
+
+  // A report that does not describe the current mesh: refused, naming both, nothing written.
+  stc_weave_report other = wr;
+  other.hexes = wr.hexes + 1;
+  o.weave_report = &other;
+  const std::string p2 = dir + "/wrong.exo";
+  CHECK(stc_write_exodus(ctx, p2.c_str(), &o) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(stc_errmsg(ctx), "weave_report") != nullptr);
+  CHECK(strstr(stc_errmsg(ctx), std::to_string(wr.hexes + 1).c_str()) != nullptr);
+  CHECK(!file_exists(p2));
+  CHECK(list_dir(dir).size() == 1);
+  // A report from a caller built before the resolution fields: those lines say "unknown".
+  stc_weave_report old_report = wr;
+  old_report.struct_size = offsetof(stc_weave_report, wedges_collapsed);
+  old_report.wedges_collapsed = 99;  // beyond its struct_size: never read
+  old_report.surface_changed = 1;
+  o.weave_report = &old_report;
+  const std::string p3 = dir + "/old_report.exo";
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, p3.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  const FileVars f3 = read_vars(p3);
+  CHECK(stc_fact(f3, "wedges formed") == std::to_string(wr.wedges_formed));
+  CHECK(stc_fact(f3, "wedges resolved") == "unknown");
+  CHECK(stc_fact(f3, "degree-2 2-cells removed") == "unknown");
+  CHECK(stc_fact(f3, "surface changed") == "unknown");
+  old_report.struct_size = 1;
+  CHECK(stc_write_exodus(ctx, p2.c_str(), &o) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(stc_errmsg(ctx), "struct_size") != nullptr);
+  CHECK(!file_exists(p2));
+  o.weave_report = &wr;
+  // Without summary_info the report is not used (and so not checked).
+  o.summary_info = 0;
+  REQUIRE_MESSAGE(stc_write_exodus(ctx, p2.c_str(), &o) == STC_OK, stc_errmsg(ctx));
+  for (const std::string& line : read_vars(p2).info) CHECK(line.compare(0, 5, "stc: ") != 0);
+  stc_context_destroy(ctx);
 }

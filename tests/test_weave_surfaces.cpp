@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "stc/geom/mesh_check.h"
 #include "stc/io/surface_io.h"
 #include "stc/weave/weave.h"
 #include "stc/wedge/wedge.h"
@@ -22,6 +23,12 @@ struct Outcome {
   std::string message;
   stc::WeaveReport rep;
   double seconds = 0;
+  // Wedge resolution (issue 5) after a successful weave, default strategy.
+  stc::Status resolve_status = stc::Status::ok;
+  std::string resolve_message;
+  stc::ResolutionReport res;
+  stc::geom::MeshCheckReport mesh;
+  bool mesh_checked = false;
 };
 
 Outcome weave_file(const std::string& path, double max_seconds) {
@@ -42,7 +49,21 @@ Outcome weave_file(const std::string& path, double max_seconds) {
   const auto t0 = std::chrono::steady_clock::now();
   o.status = stc::weave(m, opt, s, o.rep, d);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.status != stc::Status::ok) o.message = d.message();
+  if (o.status != stc::Status::ok) {
+    o.message = d.message();
+    return o;
+  }
+  stc::ResolveOptions ro;
+  ro.wedge.validate = true;
+  o.resolve_status = stc::resolve_wedges(s, ro, o.res, d);
+  if (o.resolve_status != stc::Status::ok) {
+    o.resolve_message = d.message();
+    return o;
+  }
+  stc::Mesh hm;
+  if (stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok &&
+      stc::geom::check_hex_mesh(hm, nullptr, o.mesh, d) == stc::Status::ok)
+    o.mesh_checked = true;
   return o;
 }
 
@@ -57,6 +78,15 @@ void print(const Outcome& o) {
          o.name.c_str(), stc::status_name(o.status), o.rep.hexes, o.rep.sheets, o.rep.chords,
          o.rep.blind_chords, o.rep.wedges, o.rep.searches, o.seconds,
          o.message.empty() ? "" : "  ", o.message.substr(0, 160).c_str());
+  if (o.status == stc::Status::ok)
+    printf("    resolve %-22s collapsed %u driven %u met %u undone %u cases %u/%u/%u degree2 %u->%u "
+           "quads -%u +%u hexes %+d%s%s%s\n",
+           stc::status_name(o.resolve_status), o.res.collapsed, o.res.driven, o.res.met,
+           o.res.drives_undone, o.res.cases[1], o.res.cases[2], o.res.cases[3], o.res.degree2_found,
+           o.res.degree2_found - o.res.degree2_removed, o.res.quads_removed, o.res.quads_added,
+           o.res.hexes_delta, o.mesh_checked ? (o.mesh.valid ? "  mesh valid" : "  mesh INVALID: ") : "",
+           o.mesh_checked && !o.mesh.valid ? o.mesh.message : "",
+           o.resolve_message.substr(0, 200).c_str());
   fflush(stdout);
 }
 

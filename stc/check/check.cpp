@@ -39,6 +39,10 @@
 //  vertex-link           (finished) the 2-cells around each 3-cell bound a ball: the hexes at a
 //                        node are connected through faces at the node, and its link has Euler
 //                        characteristic 2 (a sphere, interior node) or 1 (a disk, boundary node)
+//  face-digon            (strict) no two distinct faces share the two edges at one of their
+//                        corners (three nodes): the link of that node would have two edges
+//                        between the same two vertices, which Euler counting cannot see and a
+//                        mesh checker building links from node pairs rejects
 #include "stc/check/check.h"
 
 #include <algorithm>
@@ -872,6 +876,48 @@ Status check_links(const Stc& s, bool allow_open, Diag& d) {
   return Status::ok;
 }
 
+// Strict: faces (interior ones once) keyed by each corner and its two neighbours; equal keys of
+// distinct faces are a digon.
+Status check_face_digons(const Stc& s, Diag& d) {
+  struct Key {
+    uint32_t v, a, b, hf;
+  };
+  Vec<Key> keys(s.alloc());
+  for (HexId h : s.hex_nodes.ids()) {
+    if (!alive(s, h.idx())) continue;
+    const Hex8& hx = s.hex_nodes[h];
+    for (uint32_t f = 0; f < 6; ++f) {
+      const HalfFaceId hf = half_face(h, f);
+      const Link l = s.link[hf];
+      if (l.is_half_face() && l.half_face() < hf) continue;
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t v = hx.n[hex::kFaceCorners[f][k]].idx();
+        uint32_t a = hx.n[hex::kFaceCorners[f][(k + 1) & 3]].idx();
+        uint32_t b = hx.n[hex::kFaceCorners[f][(k + 3) & 3]].idx();
+        if (b < a) std::swap(a, b);
+        if (!keys.push_back(Key{v, a, b, hf.idx()}))
+          return d.fail(Status::out_of_memory, "out of memory checking face digons");
+      }
+    }
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+    if (x.v != y.v) return x.v < y.v;
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.hf < y.hf;
+  });
+  for (size_t i = 0; i + 1 < keys.size(); ++i) {
+    const Key &x = keys[i], &y = keys[i + 1];
+    if (x.v != y.v || x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
+    return broken(d, "face-digon",
+                  "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
+                  "and %u-%u",
+                  x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, x.v + 1,
+                  x.a + 1, x.v + 1, x.b + 1);
+  }
+  return Status::ok;
+}
+
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial;
   STC_TRY(check_links(s, partial, d));
@@ -883,6 +929,7 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
   if (!partial) STC_TRY(check_vertex_links(s, d));
+  if (flags & kCheckStrict) STC_TRY(check_face_digons(s, d));
   return Status::ok;
 }
 

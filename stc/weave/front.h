@@ -103,7 +103,8 @@ const char* refusal_name(Refusal r);
 struct OpEffect {
   Refusal refusal = Refusal::ok;
   uint8_t finished = 0;        // edges that leave the front
-  int16_t degree_error = 0;    // sum over finished edges of |final degree - target|
+  int16_t degree_error = 0;    // sum over finished edges of |final degree - target|, except:
+  uint8_t irregular = 0;       // finished interior edges of degree 3 or 5 (valid, irregular)
   int16_t overshoot = 0;       // sum over front edges of max(0, hexes after - target)
   int16_t front_change = 0;    // front quads after minus before
   uint8_t merges = 0;          // node pairs merged
@@ -209,6 +210,14 @@ class Front {
   void set_min_interior_degree(int d) { min_interior_degree_ = d; }
   int min_interior_degree() const { return min_interior_degree_; }
 
+  // Geometric targets: an interior front edge is judged by the angle its two front quads make
+  // across the void (in quarter turns, 0..3) instead of by its hex count.
+  void set_geometric(bool g) { geometric_ = g; }
+  // The void angle at the edge of a dart, rounded to quarter turns (0..3).
+  int void_quarters(uint32_t dart) const;
+  // The dart from u to v on the front, or kNoDart.
+  uint32_t dart_between(NodeId u, NodeId v) const;
+
   // A hash of the front state that does not depend on the ids of interior nodes, front quads
   // or hexes (only on the front's combinatorics, its edges' hex counts and targets, the surface
   // nodes and quads it still holds, and which whiskers start from one hex): equal states reached
@@ -296,6 +305,7 @@ class Front {
   BlockId block_;
   FrontStats stats_;
   int min_interior_degree_ = 3;
+  bool geometric_ = false;
 };
 
 }  // namespace stc

@@ -44,7 +44,9 @@ int base_rank(OpKind k) {
 // Lower is better. An operation is ideal when every edge it finishes gets its target degree,
 // no edge is pushed past its target, and a join's merged nodes lie close together.
 int score_of(OpKind k, const OpEffect& fx) {
-  int s = base_rank(k) + 4 * fx.degree_error + 2 * fx.overshoot;
+  static const int w_irr = getenv("STC_W_IRR") ? atoi(getenv("STC_W_IRR")) : 4;
+  static const int w_over = getenv("STC_W_OVER") ? atoi(getenv("STC_W_OVER")) : 2;
+  int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + w_over * fx.overshoot;
   if (k == OpKind::glue && fx.merges > 0 && fx.geometry > 1.5)
     s += 2 + static_cast<int>(fx.geometry > 8 ? 8 : fx.geometry);
   return s < kBuckets - 1 ? s : kBuckets - 1;
@@ -538,6 +540,7 @@ Status Weaver::weave_volume(uint32_t c) {
   STC_TRY(front_.init(m_, info_.adj.data(), info_.comp_quads.data() + comp.first, comp.count,
                       first_new, static_cast<uint32_t>(out_.hex_nodes.size()), BlockId(c), d_));
   if (!queue_.reset(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
+  front_.set_geometric(getenv("STC_GEO") != nullptr);
   if (comp.count <= opt_.search_start_front && opt_.search_states) {
     // A small volume is closed by the search from the start: the greedy's choices on a tiny
     // irregular surface mostly make it harder.
@@ -614,10 +617,35 @@ Status Weaver::weave_volume(uint32_t c) {
       }
       if (best.op.kind == OpKind::none) return stuck_failure(c);
       op = best.op;
+      if (getenv("STC_WEAVE_TRACE2")) {
+        int hist[8] = {0}, refu[12] = {0};
+        for (uint32_t q = 0; q < front_.num_quad_slots(); ++q) {
+          if (!front_.quad_alive(q)) continue;
+          for (int i = 0; i < 4; ++i) {
+            int r = front_.remaining(4 * q + i);
+            hist[r < -2 ? 0 : (r > 4 ? 7 : r + 3)]++;
+            if (r <= 0) refu[int(front_.check(Op{OpKind::glue, 4 * q + uint32_t(i)}).refusal)]++;
+          }
+        }
+        fprintf(stderr, "rem hist (<=-3..>=5):");
+        for (int k = 0; k < 8; ++k) fprintf(stderr, " %d", hist[k] / 2);
+        fprintf(stderr, "  glue refusals at rem<=0:");
+        for (int k = 0; k < 11; ++k) if (refu[k]) fprintf(stderr, " %s %d", refusal_name(Refusal(k)), refu[k]);
+        fprintf(stderr, "\n");
+        const OpEffect fx = front_.check(op);
+        fprintf(stderr, "scan: %s score %d deg %d irr %d over %d dfront %d merges %d geo %.2f front %zu\n",
+                op_name(op.kind), best.score, fx.degree_error, fx.irregular, fx.overshoot,
+                fx.front_change, fx.merges, fx.geometry, front_.num_front_quads());
+      }
     }
     STC_TRY(step(op));
     if (getenv("STC_WEAVE_TRACE") && steps_ % 1000 == 0)
-      fprintf(stderr, "step %llu: front %zu hexes %zu last %s\n", (unsigned long long)steps_, front_.num_front_quads(), out_.hex_nodes.size(), op_name(op.kind));
+    {
+      fprintf(stderr, "step %llu: front %zu hexes %zu last %s:", (unsigned long long)steps_, front_.num_front_quads(), out_.hex_nodes.size(), op_name(op.kind));
+      for (int k = 1; k < kOpKinds; ++k)
+        if (front_.stats().by_kind[k]) fprintf(stderr, " %s %u", op_name(OpKind(k)), front_.stats().by_kind[k]);
+      fprintf(stderr, "\n");
+    }
     STC_TRY(refresh_touched());
   }
   // Keep this volume's node merges and positions for the final resolution.
@@ -674,7 +702,9 @@ Status Weaver::finish() {
   // With wedges the dual is built and checked by the wedge module (their z faces are open).
   if (rep_.wedge_records.empty()) {
     STC_TRY(build_dual(out_, d_));
-    if (opt_.check_result) STC_TRY(check_stc(out_, 0, d_));
+    // Strict: the weave finishes edges with at least three hexes, so a wedge-free result has no
+    // degree-2 2-cell and must have no face digon either.
+    if (opt_.check_result) STC_TRY(check_stc(out_, kCheckStrict, d_));
   } else {
     STC_TRY(build_wedge_dual(out_, d_));
     if (opt_.check_result) STC_TRY(check_wedge_state(out_, d_));

@@ -359,6 +359,67 @@ Status pillow_hex(Stc& s, HexId h, const WedgeOptions& o, WedgeStep& step, Diag&
 Status remove_degree2(Stc& s, const WedgeOptions& o, uint32_t* found, uint32_t* pillows,
                       Diag& d);
 
+// ---- Resolution after weaving (resolve.cpp) -----------------------------------------------------
+//
+// The weave leaves each wedge as a hex with a degenerate open z face (its base sheetchords are
+// "joined" only in that the z face is folded onto itself; the primal core stores no self-link, so
+// there is nothing to un-join: Figure 11 upper left is the state the weave hands over). Each wedge
+// is then moved to the surface by driving (opening the blade edges, Figure 12) or collapsing
+// (along the base chord, Figure 11), one hex per step, validated after every step.
+
+enum class ResolveStrategy : uint8_t {
+  drive_then_collapse = 0,  // drive; when stuck (Figure 13), undo the drive and collapse
+  collapse_only = 1,
+  drive_only = 2,           // fails (wedge_stuck, naming the wedge) when a drive is stuck
+};
+const char* resolve_strategy_name(ResolveStrategy s);
+
+struct ResolveOptions {
+  ResolveStrategy strategy = ResolveStrategy::drive_then_collapse;
+  DrivePolicy policy;        // how drives choose among candidates (default: straight)
+  WedgeOptions wedge;        // validate after every step (default on)
+  bool remove_degree2 = true;
+  // When no drive without a degree-2 2-cell gets through, try again accepting them (they are
+  // removed after all wedges are resolved).
+  bool retry_with_doublets = true;
+  // The input surface must stay as it is: when resolving the wedges changes it (a wedge that
+  // reaches the surface collapses or opens a surface quad), the STC is restored and the call
+  // fails with `unsupported`, naming the wedges. Only wedges that meet each other inside (the
+  // collapse of one running into the blade of the other) resolve without a surface change.
+  bool preserve_surface = false;
+};
+
+// A surface quad of the input that the resolution removed or changed, or one it added.
+struct SurfaceChange {
+  Quad4 quad;
+  bool added = false;   // false: an input quad collapsed away (or altered); true: new
+};
+
+struct ResolutionReport {
+  explicit ResolutionReport(Alloc& a = default_alloc()) : changes(a) {}
+  uint32_t wedges = 0;           // wedges present at the start
+  uint32_t collapsed = 0;        // wedges resolved by collapsing to the surface
+  uint32_t driven = 0;           // wedges resolved by driving to the surface
+  uint32_t met = 0;              // wedges resolved by meeting another wedge
+  uint32_t drives_undone = 0;    // stuck drives undone before collapsing
+  uint32_t steps = 0;            // collapse and drive steps (pillows not included)
+  uint32_t cases[4] = {};        // surface events by LoopCase (index 1..3)
+  uint32_t degree2_max = 0;      // the most degree-2 2-cells seen after a step
+  uint32_t degree2_found = 0, degree2_removed = 0, pillows = 0;
+  uint32_t quads_collapsed = 0;  // surface quads collapsed by a wedge reaching the surface
+  uint32_t quads_opened = 0;     // surface quads opened by a driven wedge's blade
+  // The boundary against the input quads (as node sets): input quads no longer on it
+  // (collapsed, or with a node merged into another) and boundary quads that are not input quads.
+  uint32_t quads_removed = 0, quads_added = 0;
+  int32_t hexes_delta = 0;
+  Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
+  Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
+};
+
+// Resolves every wedge of s (find_wedges, in hex order, one at a time), then removes degree-2
+// 2-cells, compacts s (ids renumbered) and checks it strictly. On failure s is as it was.
+Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d);
+
 // ---- Coarsening and refining a completed mesh (refine_coarsen.cpp) ------------------------------
 
 struct EditOptions {

@@ -104,6 +104,8 @@ typedef struct stc_smooth_report {
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report);
 
 /* ---- Writing Exodus II --------------------------------------------------------------------- */
+struct stc_weave_report; /* stc_weave.h */
+
 typedef struct stc_write_options {
   size_t struct_size;   /* sizeof(stc_write_options) */
   int netcdf4;          /* 1: EX_NETCDF4 (HDF5-based) file; 0: classic 64-bit offset */
@@ -111,12 +113,36 @@ typedef struct stc_write_options {
   int qa_timestamp;     /* 1: real date/time in the QA record; 0: fixed, for byte-identical runs */
   int dual_variables;   /* 1: element variables sheet_1..3 and chord_1..3 (needs the STC) */
   const char* title;    /* NULL: "stc hex mesh"; read during the call only */
+  /* ---- Added in stc 0.1 after the fields above; read only when struct_size covers them. A
+   * caller built against the shorter struct (struct_size == offsetof(stc_write_options,
+   * quality_variables)) keeps working and gets 0 / NULL for every field below. */
+  int quality_variables; /* 1: element variable scaled_jacobian, per hex the minimum over its 8
+                            corners of det(J) / (|e1| |e2| |e3|), the figure stc_check_mesh_file
+                            reports; nothing is written for a mesh without hexes */
+  int summary_info;     /* 1: info records "stc: hexes N", "stc: sheets N", "stc: chords N",
+                            "stc: wedges formed N", "stc: wedges resolved N",
+                            "stc: degree-2 2-cells removed N" and "stc: surface changed yes|no".
+                            The last four come from weave_report; without one they say
+                            "unknown" (the context does not know how a mesh it read was made) */
+  const struct stc_weave_report* weave_report;
+                        /* NULL, or the report that the stc_weave call which made the current
+                            mesh filled (stc_smooth may have run since: it moves interior nodes
+                            only). Owned by the caller and read during the call only; stc keeps
+                            no pointer to it. Used with summary_info only: wedges formed is its
+                            wedges_formed, wedges resolved wedges_collapsed + wedges_driven +
+                            wedges_met, degree-2 2-cells removed degree2_removed, surface
+                            changed surface_changed; a report whose struct_size ends before
+                            those fields gives "unknown" for them. A report whose hexes, sheets
+                            or chords differ from the current mesh's fails with
+                            STC_ERROR_INVALID_ARGUMENT (nothing is written). */
 } stc_write_options;
 
 /* Writes the current hex mesh: one HEX8 block per block, coordinates and names, a side set
- * and a node set of the boundary, QA and info records. The file is written to a temporary
- * name beside path and renamed, so a failure never leaves a partial file and never touches an
- * existing one. options may be NULL (defaults: classic, no overwrite, no timestamp). */
+ * and a node set of the boundary, QA and info records, and the element variables the options
+ * ask for (sheet_1..3, chord_1..3, then scaled_jacobian), at one time step 0.0. The file is
+ * written to a temporary name beside path and renamed, so a failure never leaves a partial
+ * file and never touches an existing one. options may be NULL (defaults: classic, no
+ * overwrite, no timestamp, no element variables, no "stc:" summary records). */
 stc_status stc_write_exodus(stc_context* ctx, const char* path, const stc_write_options* options);
 
 #ifdef __cplusplus

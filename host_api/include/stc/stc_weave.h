@@ -14,6 +14,17 @@ extern "C" {
  * the context keeps its surface). Runs on the calling thread. */
 typedef int (*stc_progress_fn)(void* user, double fraction_done, size_t hexes_so_far);
 
+/* How stc_weave resolves the wedges weaving formed (paper Section 5). */
+typedef enum stc_resolve_strategy {
+  STC_RESOLVE_DRIVE_THEN_COLLAPSE = 0, /* default: drive each wedge to the surface (straight, then
+                                          left, right); when every drive is stuck, collapse it */
+  STC_RESOLVE_COLLAPSE = 1,            /* collapse only (removes hexes and surface quads) */
+  STC_RESOLVE_DRIVE = 2,               /* drive only; fails (STC_ERROR_WEDGE_STUCK) naming the wedge */
+  STC_RESOLVE_NONE = 3                 /* leave the wedges: stc_weave then fails with
+                                          STC_ERROR_UNSUPPORTED when any formed (a mesh with wedges
+                                          is not a hex mesh) */
+} stc_resolve_strategy;
+
 typedef struct stc_weave_options {
   size_t struct_size;      /* sizeof(stc_weave_options) */
   stc_progress_fn progress; /* may be NULL */
@@ -24,6 +35,11 @@ typedef struct stc_weave_options {
   int allow_wedges;        /* 1 (default when options is NULL): form wedges at self-intersecting
                               chords (Section 4 of the paper); 0: fail instead */
   int validate_each_step;  /* 1: run the STC validator after every operation (slow; for tests) */
+  /* Added in 0.2; a caller whose struct_size ends before them gets the defaults. */
+  int resolve;             /* an stc_resolve_strategy (0: drive, then collapse) */
+  int preserve_surface;    /* 1: the boundary must equal the input quads exactly; when resolving
+                              the wedges would change it, stc_weave fails (STC_ERROR_UNSUPPORTED)
+                              naming the wedges, and the context keeps its surface */
 } stc_weave_options;
 
 typedef struct stc_weave_report {
@@ -38,6 +54,19 @@ typedef struct stc_weave_report {
   size_t steps;            /* weaving operations applied */
   size_t searches;         /* stuck fronts handed to the look-ahead search */
   double seconds;
+  /* Added in 0.2 (wedge resolution); a caller whose struct_size ends before them gets none. */
+  size_t wedges_collapsed;  /* wedges resolved by collapsing along the base chord */
+  size_t wedges_driven;     /* wedges resolved by driving (opening the blade edges) */
+  size_t wedges_met;        /* wedges resolved by meeting another wedge inside */
+  size_t loop_cases[4];     /* surface events by the Figure 14 case: [1] split, [2] keep, [3] splice */
+  size_t degree2_formed;    /* degree-2 2-cells after the wedges were resolved */
+  size_t degree2_removed;   /* ... removed by pillowing */
+  size_t surface_quads_collapsed; /* surface quads collapsed by wedges reaching the surface */
+  size_t surface_quads_opened;    /* surface quads opened by driven wedges */
+  size_t surface_quads_removed;   /* input quads not on the final boundary (collapsed, or a node
+                                     merged into another) */
+  size_t surface_quads_added;     /* boundary quads that are not input quads */
+  int surface_changed;      /* 1 when the boundary differs from the input quads */
 } stc_weave_report;
 
 /* Weaves the current mesh's quads (loaded by stc_load_surface or stc_read_mesh) into a complete
@@ -47,6 +76,13 @@ typedef struct stc_weave_report {
  * an odd quad count (STC_ERROR_ODD_QUAD_COUNT), nested shells (STC_ERROR_UNSUPPORTED); weaving
  * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current. */
 stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_weave_report* report);
+
+/* Writes the boundary quads of the current hex mesh's STC (after stc_weave: the surface as wedge
+ * resolution left it, which report->surface_changed tells) as a Wavefront OBJ file with all the
+ * current nodes, 1-based. Written to a temporary file, then renamed; an existing file is replaced
+ * only when overwrite is nonzero (else STC_ERROR_FILE_EXISTS). path is the caller's; nothing is
+ * kept. STC_ERROR_NO_MESH without a hex mesh. */
+stc_status stc_write_boundary_obj(stc_context* ctx, const char* path, int overwrite);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,260 @@
+// Benchmark of Whisker Weaving through the C API (issue 4): stc_weave on n^3 box surfaces
+// (10^3 .. 100^3: 600 .. 60,000 surface quads, 1,000 .. 1,000,000 hexes) and on the shared gmsh
+// surfaces. Prints per surface: surface quads, hexes, weave seconds (wall and thread CPU),
+// hexes/s, peak bytes per hex and the ratio of hexes/s to the 10^3 box measured first in the
+// same process (the weave is expected to be linear: a ratio near 1 at every size).
+//
+// Peak memory is the context's own byte accounting: the context is created with a host
+// allocator that counts the bytes stc asks for (stc::Alloc passes its sizes through unchanged),
+// and the peak of live bytes during stc_weave (the loaded surface included, the context object
+// itself not) is divided by the hexes.
+//
+// Usage: bench_weave [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh]
+//   --max-seconds S  limit for every weave (default: none for boxes, 30 for gmsh surfaces)
+#include <time.h>
+
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "stc/stc.h"
+#include "tests/support/weave_surfaces.h"
+
+namespace {
+
+double now() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+double cpu_now() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Counting host allocator: a size header before every block.
+struct Heap {
+  size_t live = 0, peak = 0;
+};
+constexpr size_t kHeader = alignof(std::max_align_t) > sizeof(size_t) ? alignof(std::max_align_t)
+                                                                      : sizeof(size_t);
+void* heap_alloc(void* u, size_t n) {
+  Heap* h = static_cast<Heap*>(u);
+  char* p = static_cast<char*>(std::malloc(n + kHeader));
+  if (!p) return nullptr;
+  std::memcpy(p, &n, sizeof n);
+  h->live += n;
+  if (h->live > h->peak) h->peak = h->live;
+  return p + kHeader;
+}
+void heap_free(void* u, void* ptr) {
+  if (!ptr) return;
+  Heap* h = static_cast<Heap*>(u);
+  char* p = static_cast<char*>(ptr) - kHeader;
+  size_t n;
+  std::memcpy(&n, p, sizeof n);
+  h->live -= n;
+  std::free(p);
+}
+void* heap_realloc(void* u, void* ptr, size_t n) {
+  if (!ptr) return heap_alloc(u, n);
+  Heap* h = static_cast<Heap*>(u);
+  char* p = static_cast<char*>(ptr) - kHeader;
+  size_t old;
+  std::memcpy(&old, p, sizeof old);
+  char* q = static_cast<char*>(std::realloc(p, n + kHeader));
+  if (!q) return nullptr;
+  std::memcpy(q, &n, sizeof n);
+  h->live = h->live - old + n;
+  if (h->live > h->peak) h->peak = h->live;
+  return q + kHeader;
+}
+
+struct Result {
+  stc_status status = STC_OK;
+  std::string message;
+  size_t quads = 0, hexes = 0;
+  double wall = 0, cpu = 0, peak_bytes = 0;
+};
+
+// Loads a surface into a fresh context (load_fn), weaves it and measures.
+template <class Load>
+Result run_once(Load load_fn, double max_seconds) {
+  Result r;
+  Heap heap;
+  stc_allocator al = {&heap, heap_alloc, heap_realloc, heap_free};
+  stc_context_options co;
+  std::memset(&co, 0, sizeof co);
+  co.struct_size = sizeof co;
+  co.allocator = &al;
+  stc_context* ctx = nullptr;
+  if (stc_context_create(&co, &ctx) != STC_OK) {
+    r.status = STC_ERROR_OUT_OF_MEMORY;
+    r.message = "could not create a context";
+    return r;
+  }
+  const size_t context_bytes = heap.live;  // the context object, outside its own accounting
+  r.status = load_fn(ctx);
+  if (r.status == STC_OK) {
+    stc_mesh_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    if (stc_get_mesh_info(ctx, &info) == STC_OK) r.quads = info.quads;
+    stc_weave_options o;
+    std::memset(&o, 0, sizeof o);
+    o.struct_size = sizeof o;
+    o.allow_wedges = 1;
+    o.max_seconds = max_seconds;
+    stc_weave_report rep;
+    std::memset(&rep, 0, sizeof rep);
+    rep.struct_size = sizeof rep;
+    heap.peak = heap.live;
+    const double c0 = cpu_now(), t0 = now();
+    r.status = stc_weave(ctx, &o, &rep);
+    r.wall = now() - t0;
+    r.cpu = cpu_now() - c0;
+    r.peak_bytes = double(heap.peak - context_bytes);
+    r.hexes = rep.hexes;
+  }
+  if (r.status != STC_OK) r.message = stc_errmsg(ctx);
+  stc_context_destroy(ctx);
+  return r;
+}
+
+// Best (shortest wall time) of `repeats` runs; small inputs are repeated so that the baseline
+// is not one cold run.
+template <class Load>
+Result run(Load load_fn, double max_seconds, int repeats = 1) {
+  Result best = run_once(load_fn, max_seconds);
+  for (int i = 1; i < repeats && best.status == STC_OK; ++i) {
+    const Result r = run_once(load_fn, max_seconds);
+    if (r.status == STC_OK && r.wall < best.wall) best = r;
+  }
+  return best;
+}
+
+// Repeats for an n^3 box: best of 3 up to 20^3.
+int box_repeats(int n) { return n <= 20 ? 3 : 1; }
+
+stc_status load_box(stc_context* ctx, int n) {
+  stc::Mesh m;
+  weave_test::make_box_surface(n, n, n, m);
+  std::vector<double> xyz;
+  std::vector<uint32_t> quads;
+  xyz.reserve(3 * m.xyz.size());
+  quads.reserve(4 * m.quads.size());
+  for (stc::NodeId v : m.xyz.ids()) xyz.insert(xyz.end(), {m.xyz[v].x, m.xyz[v].y, m.xyz[v].z});
+  for (stc::QuadId q : m.quads.ids())
+    for (int i = 0; i < 4; ++i) quads.push_back(m.quads[q].n[i].idx());
+  return stc_load_surface(ctx, xyz.size() / 3, xyz.data(), quads.size() / 4, quads.data());
+}
+
+void print_header() {
+  printf("%-22s %8s %9s %9s %9s %10s %10s %10s %7s %7s  %s\n", "surface", "quads", "hexes",
+         "weave s", "cpu s", "hexes/s", "hex/s cpu", "peak B/hex", "vs 10^3", "cpu vs", "status");
+}
+
+struct Rates {
+  double wall = 0, cpu = 0;  // hexes per second of the baseline
+};
+
+void print_row(const char* name, const Result& r, const Rates& base) {
+  if (r.status != STC_OK && r.hexes == 0) {
+    printf("%-22s %8zu %9s %9.3f %9.3f %10s %10s %10s %7s %7s  %s: %s\n", name, r.quads, "-",
+           r.wall, r.cpu, "-", "-", "-", "-", "-", stc_status_name(r.status), r.message.c_str());
+    return;
+  }
+  const double rate = r.wall > 0 ? double(r.hexes) / r.wall : 0;
+  const double cpu_rate = r.cpu > 0 ? double(r.hexes) / r.cpu : 0;
+  char ratio[32] = "-", cpu_ratio[32] = "-";
+  if (base.wall > 0) snprintf(ratio, sizeof ratio, "%.2f", rate / base.wall);
+  if (base.cpu > 0) snprintf(cpu_ratio, sizeof cpu_ratio, "%.2f", cpu_rate / base.cpu);
+  printf("%-22s %8zu %9zu %9.3f %9.3f %10.0f %10.0f %10.1f %7s %7s  %s\n", name, r.quads, r.hexes,
+         r.wall, r.cpu, rate, cpu_rate, r.hexes ? r.peak_bytes / double(r.hexes) : 0.0, ratio,
+         cpu_ratio, r.status == STC_OK ? "ok" : stc_status_name(r.status));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes = {10, 20, 40, 60, 80, 100};
+  double max_seconds = -1;  // -1: defaults (none for boxes, 30 for gmsh)
+  bool gmsh = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
+      sizes.clear();
+      for (char* s = argv[++i]; *s;) {
+        char* end = nullptr;
+        const long v = strtol(s, &end, 10);
+        if (end == s || v <= 0 || v > 400) {
+          fprintf(stderr, "bench_weave: bad --sizes list '%s'\n", argv[i]);
+          return 2;
+        }
+        sizes.push_back(int(v));
+        s = *end == ',' ? end + 1 : end;
+      }
+    } else if (!strcmp(argv[i], "--max-seconds") && i + 1 < argc) {
+      max_seconds = atof(argv[++i]);
+      if (max_seconds < 0) {
+        fprintf(stderr, "bench_weave: --max-seconds must be >= 0\n");
+        return 2;
+      }
+    } else if (!strcmp(argv[i], "--no-gmsh")) {
+      gmsh = false;
+    } else {
+      fprintf(stderr, "usage: %s [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh]\n",
+              argv[0]);
+      return 2;
+    }
+  }
+  const double box_limit = max_seconds < 0 ? 0 : max_seconds;
+  const double gmsh_limit = max_seconds < 0 ? 30 : max_seconds;
+
+  print_header();
+  // The baseline: the 10^3 box, first, in this process (also when --sizes leaves it out).
+  int failures = 0;
+  const Result base = run([](stc_context* c) { return load_box(c, 10); }, box_limit, box_repeats(10));
+  Rates base_rate;
+  if (base.status == STC_OK && base.wall > 0) base_rate.wall = double(base.hexes) / base.wall;
+  if (base.status == STC_OK && base.cpu > 0) base_rate.cpu = double(base.hexes) / base.cpu;
+  bool base_printed = false;
+  for (int n : sizes) {
+    char name[32];
+    snprintf(name, sizeof name, "box %d^3", n);
+    const Result r =
+        (n == 10 && !base_printed)
+            ? base
+            : run([n](stc_context* c) { return load_box(c, n); }, box_limit, box_repeats(n));
+    if (n == 10) base_printed = true;
+    print_row(name, r, base_rate);
+    if (r.status != STC_OK || r.hexes != size_t(n) * n * n) ++failures;
+    fflush(stdout);
+  }
+  if (!base_printed) print_row("box 10^3 (baseline)", base, base_rate);
+
+  if (gmsh) {
+    const std::string dir = std::string(STC_SHARED_DIR) + "/surfaces/gmsh";
+    std::vector<std::string> files = weave_test::list_files(dir, "", "_fine.obj");
+    for (const std::string& f : weave_test::list_files(dir, "", "_coarse.obj")) files.push_back(f);
+    if (files.empty()) printf("gmsh surfaces: none in %s\n", dir.c_str());
+    for (const std::string& f : files) {
+      const Result r = run(
+          [&f](stc_context* c) { return stc_read_mesh(c, f.c_str(), STC_FORMAT_AUTO); }, gmsh_limit);
+      print_row(weave_test::base_name(f).c_str(), r, base_rate);
+      fflush(stdout);
+    }
+  }
+  printf(
+      "weave s = wall time of stc_weave (surface checks, weaving, STC validation, mesh; best of 3 "
+      "up to 20^3); cpu s = its thread CPU time (without the time other processes on a shared "
+      "machine take); hexes/s from wall time, hex/s cpu from CPU time; peak B/hex = peak live "
+      "bytes of the context's allocator during stc_weave (loaded surface included) / hexes; "
+      "vs 10^3 = hexes/s relative to the 10^3 box woven first in this process, cpu vs = the same "
+      "from CPU time; limits: boxes %g s, gmsh %g s (0: none)\n",
+      box_limit, gmsh_limit);
+  return failures ? 1 : 0;
+}
