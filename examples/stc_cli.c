@@ -451,10 +451,10 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "
              "\"iterations\": %u, \"seconds\": %.6f}",
              sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations, sr.seconds);
+    printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     printf(", \"mesh_valid\": %s, \"boundary_equals_surface\": %s, \"check\": ",
            mc.valid ? "true" : "false",
            (mc.has_surface && mc.input_quads_missing == 0 && mc.extra_boundary_quads == 0) ? "true" : "false");
-    printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     json_string(mc.message);
     printf(", \"min_scaled_jacobian\": %.17g, \"inverted_hexes\": %zu}\n",
            mc.min_scaled_jacobian, mc.inverted_hexes);

@@ -11,6 +11,9 @@ packages=(
   libexodusii-dev libnetcdf-dev libhdf5-dev doctest-dev
   # checks of written files: ncdump, Debian's python3 with netCDF4, numpy, meshio, matplotlib
   netcdf-bin python3 python3-netcdf4 python3-numpy python3-meshio python3-matplotlib
+  # ParaView's Exodus reader for tests/readers/check_paraview.py: pvpython, run under xvfb-run
+  # with xauth, which xvfb-run needs (about 950 MB installed, 2.5 minutes on Debian 12)
+  paraview xvfb xauth
   # sanitizers and fuzzers (clang's libFuzzer runtime), memory checks
   clang libclang-rt-14-dev valgrind
 )

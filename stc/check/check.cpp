@@ -900,12 +900,24 @@ Status check_face_digons(const Stc& s, Diag& d) {
       }
     }
   }
-  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
-    if (x.v != y.v) return x.v < y.v;
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.hf < y.hf;
-  });
+  // Grouped by node (a counting sort: linear), then each node's dozen keys sorted.
+  const size_t nn = s.node_xyz.size();
+  Vec<uint32_t> start(s.alloc());
+  Vec<Key> by_node(s.alloc());
+  if (!start.assign(nn + 1, 0u) || !by_node.resize(keys.size()))
+    return d.fail(Status::out_of_memory, "out of memory checking face digons");
+  for (const Key& k : keys) ++start[k.v + 1];
+  for (size_t v = 0; v < nn; ++v) start[v + 1] += start[v];
+  for (const Key& k : keys) by_node[start[k.v]++] = k;
+  keys.swap(by_node);
+  for (size_t v = nn; v > 0; --v) start[v] = start[v - 1];
+  start[0] = 0;
+  for (size_t v = 0; v < nn; ++v)
+    std::sort(keys.begin() + start[v], keys.begin() + start[v + 1], [](const Key& x, const Key& y) {
+      if (x.a != y.a) return x.a < y.a;
+      if (x.b != y.b) return x.b < y.b;
+      return x.hf < y.hf;
+    });
   for (size_t i = 0; i + 1 < keys.size(); ++i) {
     const Key &x = keys[i], &y = keys[i + 1];
     if (x.v != y.v || x.a != y.a || x.b != y.b || x.hf == y.hf) continue;

@@ -753,18 +753,17 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
   fx.merges = uint8_t(fp.nmerge);
   fx.refusal = check_merges(fp.from, fp.into, fp.nmerge, fp.pd, fp.qd, fp.npairs, merge_hex);
   if (fx.refusal != Refusal::ok) return fx;
-  {
+  // Coinciding faces are looked for last (the costly test), but refuse before a merge conflict
+  // found by the cheap tests below, as if they came first.
+  const auto coincide = [&]() {
     uint32_t ga = kNoDart, gb = kNoDart;
     if (fp.glue_p != kNoDart) {
       const Link bp = quads_[FrontQuadId(fp.glue_p)].back, bq = quads_[FrontQuadId(fp.glue_q)].back;
       if (bp.is_half_face()) ga = bp.half_face().idx();
       if (bq.is_half_face()) gb = bq.half_face().idx();
     }
-    if (fp.nmerge && faces_coincide(fp.from, fp.into, fp.nmerge, ga, gb)) {
-      fx.refusal = Refusal::face_exists;
-      return fx;
-    }
-  }
+    return fp.nmerge && faces_coincide(fp.from, fp.into, fp.nmerge, ga, gb);
+  };
   fx.refusal = Refusal::shape;
   // Rewire on paper, in order: a pair whose darts are twins is an edge leaving the front; the
   // others make their outer neighbours twins. No outer neighbour may be a removed quad.
@@ -796,7 +795,7 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
     if (!from_removed && to_removed) return fx;
     // A live whisker left facing itself would be folded: only a wedge glue may do that.
     if (!from_removed && (cur(ov_from[o]) >> 2) == (ov_from[o] >> 2)) {
-      fx.refusal = Refusal::merge_conflict;
+      fx.refusal = coincide() ? Refusal::face_exists : Refusal::merge_conflict;
       return fx;
     }
   }
@@ -837,9 +836,13 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
       dd = cur((dd & ~3u) | ((dd + 3) & 3));
     } while (dd != a0 && ++g < kFanBound);
     if (g + 1 != expect) {
-      fx.refusal = Refusal::merge_conflict;
+      fx.refusal = coincide() ? Refusal::face_exists : Refusal::merge_conflict;
       return fx;
     }
+  }
+  if (coincide()) {
+    fx.refusal = Refusal::face_exists;
+    return fx;
   }
   fx.refusal = Refusal::ok;
   for (int k = 0; k < fp.npairs; ++k) {
@@ -933,11 +936,24 @@ OpEffect Front::check(Op op) const {
     fx.front_change = 0;
     for (uint32_t q = 0; q < quads_.size(); ++q) {
       if (!quads_[FrontQuadId(q)].alive) continue;
-      for (int i = 0; i < 4; ++i)
+      for (int i = 0; i < 4; ++i) {
         if (valence(quads_[FrontQuadId(q)].n[i]) < 3) {
           fx.refusal = Refusal::shape;
           return fx;
         }
+        // Every front edge leaves the front with one more hex: an interior one needs the
+        // least interior degree then.
+        const FrontEdgeId e = edge(quads_[FrontQuadId(q)].n[i], quads_[FrontQuadId(q)].n[(i + 1) & 3]);
+        if (!e.valid()) {
+          fx.refusal = Refusal::shape;
+          return fx;
+        }
+        const FrontEdge& er = edges_[e];
+        if (int(er.hexes) + 1 < ((er.flags & kEdgeSurface) ? 1 : min_interior_degree_)) {
+          fx.refusal = Refusal::low_degree;
+          return fx;
+        }
+      }
     }
     return fx;
   }
@@ -1096,40 +1112,51 @@ bool Front::faces_coincide(const NodeId* from, const NodeId* into, int n, uint32
       }
     return out[0] != out[1] && out[1] != out[2] && out[2] != out[3];  // not folded
   };
-  for (int a = 0; a < n; ++a)
-    for (uint32_t r1 = nodes_[from[a]].hexes, g1 = 0; r1 != kNone && g1 < 4096; ++g1) {
-      const uint32_t h1 = hex_refs_[r1].hex;
-      r1 = hex_refs_[r1].next;
-      if (h1 - first_hex_ >= hex_corners_.size()) continue;
-      for (uint32_t f1 = 0; f1 < 6; ++f1) {
-        NodeId s1[4], u1[4];
-        if (!sorted_face(h1, f1, s1, true)) continue;
-        (void)sorted_face(h1, f1, u1, false);
-        bool has = false;
-        for (int k = 0; k < 4; ++k) has |= s1[k] == into[a];
-        if (!has) continue;
-        for (uint32_t r2 = nodes_[into[a]].hexes, g2 = 0; r2 != kNone && g2 < 4096; ++g2) {
-          const uint32_t h2 = hex_refs_[r2].hex;
-          r2 = hex_refs_[r2].next;
-          if (h2 - first_hex_ >= hex_corners_.size()) continue;
-          for (uint32_t f2 = 0; f2 < 6; ++f2) {
-            if (h2 == h1 && f2 == f1) continue;
-            NodeId s2[4], u2[4];
-            if (!sorted_face(h2, f2, s2, true)) continue;
-            if (s1[0] != s2[0] || s1[1] != s2[1] || s1[2] != s2[2] || s1[3] != s2[3]) continue;
-            (void)sorted_face(h2, f2, u2, false);
-            // Two sides of one interior face coincide already: that is not a new coincidence.
-            if (u1[0] == u2[0] && u1[1] == u2[1] && u1[2] == u2[2] && u1[3] == u2[3]) continue;
-            const uint32_t x = h1 * 6 + f1, y = h2 * 6 + f2;
-            if ((x == glued_a && y == glued_b) || (x == glued_b && y == glued_a)) continue;
-            if (getenv("STC_WEAVE_DEBUG_FACES"))
-              fprintf(stderr, "faces coincide: hex %u face %u and hex %u face %u (%u %u %u %u)\n", h1, f1,
-                      h2, f2, s1[0].idx(), s1[1].idx(), s1[2].idx(), s1[3].idx());
-            return true;
+  // The sides at each merged pair, sorted node sets after the merge (mapped) and before it,
+  // gathered once per node; then compared pairwise.
+  struct Side {
+    NodeId m[4], u[4];
+    uint32_t id;  // hex * 6 + face
+  };
+  Vec<Side> sa(*alloc_), sb(*alloc_);
+  for (int a = 0; a < n; ++a) {
+    sa.clear();
+    sb.clear();
+    for (int pass = 0; pass < 2; ++pass) {
+      const NodeId v = pass ? into[a] : from[a];
+      Vec<Side>& dst = pass ? sb : sa;
+      for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < 4096; ++g) {
+        const uint32_t h = hex_refs_[r].hex;
+        r = hex_refs_[r].next;
+        if (h - first_hex_ >= hex_corners_.size()) continue;
+        for (uint32_t f = 0; f < 6; ++f) {
+          Side sd;
+          if (!sorted_face(h, f, sd.m, true)) continue;
+          {
+            // Only sides holding into[a] after the merge can coincide with one that does.
+            bool has = false;
+            for (int k = 0; k < 4; ++k) has |= sd.m[k] == into[a];
+            if (!has) continue;
           }
+          (void)sorted_face(h, f, sd.u, false);
+          sd.id = h * 6 + f;
+          if (!dst.push_back(sd)) return true;  // out of memory: refuse the merge
         }
       }
     }
+    for (const Side& x : sa)
+      for (const Side& y : sb) {
+        if (x.id == y.id) continue;
+        if (x.m[0] != y.m[0] || x.m[1] != y.m[1] || x.m[2] != y.m[2] || x.m[3] != y.m[3]) continue;
+        // Two sides of one interior face coincide already: that is not a new coincidence.
+        if (x.u[0] == y.u[0] && x.u[1] == y.u[1] && x.u[2] == y.u[2] && x.u[3] == y.u[3]) continue;
+        if ((x.id == glued_a && y.id == glued_b) || (x.id == glued_b && y.id == glued_a)) continue;
+        if (getenv("STC_WEAVE_DEBUG_FACES"))
+          fprintf(stderr, "faces coincide: hex %u face %u and hex %u face %u\n", x.id / 6, x.id % 6,
+                  y.id / 6, y.id % 6);
+        return true;
+      }
+  }
   return false;
 }
 

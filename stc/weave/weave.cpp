@@ -216,11 +216,71 @@ class FrontSearch {
     bool wedges = false;      // wedge operations allowed
     float wedge_cost = 4;     // price of one wedge, in hexes
     float front_weight = 5;   // weight of the front size in the order states are taken
+    bool lazy = false;        // children built when taken (run_lazy), for larger fronts
     // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
     // with *timed_out set.
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   };
   bool timed_out = false;
+
+  // The same best-first order, but children are not built when they are generated: their key
+  // comes from the operation's checked effect (hexes it adds, front change), and a state is
+  // built by replaying its path only when it is taken, then dropped if its canonical hash was
+  // seen. Generating a child costs one check instead of a copy of the front.
+  template <class Later>
+  Status run_lazy(const Limits& lim, Vec<Op>& out, bool* found, size_t* expanded,
+                  const Later& later, Diag& d) {
+    bool root_done = false;
+    while (!heap_.empty() && *expanded < lim.budget) {
+      if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
+        timed_out = true;
+        return Status::ok;
+      }
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const uint32_t s = heap_.back();
+      heap_.pop_back();
+      if (replay(s, cur_, d) != Status::ok) {
+        d.clear();
+        continue;
+      }
+      if (root_done && !insert(cur_.canonical_hash(cs_))) continue;  // seen
+      root_done = true;
+      ++*expanded;
+      STC_TRY(candidates(cur_, lim));
+      const uint32_t fq = static_cast<uint32_t>(cur_.num_front_quads());
+      for (const Op& op : ops_) {
+        // One of each pair of equal placements: a pillow from one dart of its quad, a join
+        // or a blind chord from the lower dart of its edge.
+        if (op.kind == OpKind::pillow && (op.dart & 3) != 0) continue;
+        if ((op.kind == OpKind::glue || op.kind == OpKind::blind || op.kind == OpKind::wedge_glue) &&
+            op.dart > cur_.twin(op.dart))
+          continue;
+        const OpEffect fx = cur_.check(op);
+        if (fx.refusal != Refusal::ok) continue;
+        const int after = int(fq) + fx.front_change;
+        if (after > int(lim.max_front)) continue;
+        float hexes = 1;
+        if (op.kind == OpKind::glue) hexes = 0;
+        else if (op.kind == OpKind::wedge_glue || op.kind == OpKind::collapse) hexes = lim.wedge_cost;
+        else if (op.kind == OpKind::layer) hexes = float(fq);
+        if (after == 0) {
+          out.clear();
+          STC_TRY(path_to(s));
+          for (size_t k = path_.size(); k-- > 0;)
+            if (!out.push_back(path_[k])) return oom(d);
+          if (!out.push_back(op)) return oom(d);
+          *found = true;
+          return Status::ok;
+        }
+        const float cost = nodes_[s].cost + hexes;
+        const uint32_t id = static_cast<uint32_t>(nodes_.size());
+        const float key = cost + lim.front_weight * float(after);
+        if (!nodes_.push_back(SearchNode{s, op, cost, key}) || !heap_.push_back(id)) return oom(d);
+        std::push_heap(heap_.begin(), heap_.end(), later);
+      }
+    }
+    return Status::ok;
+  }
 
   // Searches for operations emptying `root`; on success `out` holds them in order.
   Status run(const Front& root, const Limits& lim, Vec<Op>& out, bool* found, size_t* expanded,
@@ -242,6 +302,7 @@ class FrontSearch {
       return x.key != y.key ? x.key > y.key : a > b;
     };
     timed_out = false;
+    if (lim.lazy) return run_lazy(lim, out, found, expanded, later, d);
     while (!heap_.empty() && *expanded < lim.budget) {
       if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
         timed_out = true;
@@ -388,7 +449,7 @@ class Weaver {
   Status refresh_touched();
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
-  Status search_close(bool wedges, bool* found);
+  Status search_close(bool wedges, bool* found, bool lazy = false);
   Status finish();
   Status time_limit() {
     return d_.fail(Status::limit_exceeded,
@@ -510,7 +571,7 @@ Status Weaver::stuck_failure(uint32_t c) {
                  c + 1, front_.num_front_quads(), out_.hex_nodes.size(), buf);
 }
 
-Status Weaver::search_close(bool wedges, bool* found) {
+Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   FrontSearch::Limits lim;
   // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
   // the greedy left, and the pass with wedges usually closes it within a few hundred states.
@@ -518,6 +579,9 @@ Status Weaver::search_close(bool wedges, bool* found) {
   if (const char* e = getenv("STC_SEARCH_BUDGET")) lim.budget = uint32_t(atol(e));
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
+  lim.lazy = lazy && !getenv("STC_SEARCH_EAGER");
+  if (const char* e = getenv("STC_SEARCH_FW")) lim.front_weight = float(atof(e));
+  if (const char* e = getenv("STC_SEARCH_WC")) lim.wedge_cost = float(atof(e));
   size_t expanded = 0;
   lim.deadline = deadline_;
   STC_TRY(search_.run(front_, lim, plan_, found, &expanded, d_));
@@ -561,6 +625,7 @@ Status Weaver::weave_volume(uint32_t c) {
         return d_.fail(Status::out_of_memory, "out of memory");
   STC_TRY(refresh_touched());
   int searches_left = 8;
+  int layers_left = getenv("STC_LAYERS") ? atoi(getenv("STC_LAYERS")) : 0;
   // A front that grows past this has met no closing: no more placements that grow it.
   const size_t growth_cap = (comp.count > 64 ? comp.count : 64) * 3 / 2;
   queue_mode_ = EvalMode{};
@@ -591,13 +656,19 @@ Status Weaver::weave_volume(uint32_t c) {
       // A small stuck front: look ahead on copies, wedge-free first.
       --searches_left;
       bool found = false;
-      STC_TRY(search_close(false, &found));
-      if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found));
+      STC_TRY(search_close(false, &found, true));
+      if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found, true));
       if (found) {
         for (const Op& o : plan_) STC_TRY(step(o));
         STC_TRY(refresh_touched());
         continue;
       }
+    }
+    if (!have && layers_left > 0 && front_.num_front_quads() > opt_.search_max_front &&
+        front_.check(Op{OpKind::layer, kNoDart}).refusal == Refusal::ok) {
+      --layers_left;
+      op = Op{OpKind::layer, kNoDart};
+      have = true;
     }
     if (!have) {
       // No ideal operation anywhere: the best valid one over the whole front.

@@ -1,0 +1,17 @@
+# `stc weave --json` end to end: the JSON parses, the written mesh passes the independent checker
+# (../shared/tools/hexcheck.py) against the input surface (box) or the modified surface that
+# wedge resolution wrote with --surface-out (a plantri surface whose weave forms two wedges).
+if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/../shared/tools/hexcheck.py)
+  add_test(NAME cli_weave_json_box
+    COMMAND sh -c "mkdir -p cli-weave && \"$1\" weave \"$2\" -o cli-weave/box.exo --force --json > cli-weave/box.json && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"status\"]==\"STC_OK\" and d[\"hexes\"]==27 and d[\"resolution\"][\"wedges_driven\"]==0 and d[\"surface_changed\"] is False, d' cli-weave/box.json && /usr/bin/python3 \"$3\" cli-weave/box.exo \"$2\""
+            cli_weave_json_box $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/examples/data/box_3x3x3.obj
+            ${PROJECT_SOURCE_DIR}/../shared/tools/hexcheck.py)
+  add_test(NAME cli_weave_json_wedges
+    COMMAND sh -c "mkdir -p cli-weave && \"$1\" weave \"$2\" -o cli-weave/p.exo --force --json --surface-out cli-weave/p_surface.obj > cli-weave/p.json && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_OK\" and d[\"wedges_formed\"]>0 and r[\"wedges_driven\"]+r[\"wedges_collapsed\"]+r[\"wedges_met\"]==d[\"wedges_formed\"] and d[\"surface_changed\"] is True and d[\"checked_against\"]==\"modified surface\" and d[\"mesh_valid\"], d' cli-weave/p.json && /usr/bin/python3 \"$3\" cli-weave/p.exo cli-weave/p_surface.obj"
+            cli_weave_json_wedges $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj
+            ${PROJECT_SOURCE_DIR}/../shared/tools/hexcheck.py)
+  # --preserve-surface on the same surface: refused (exit 1 or 2), naming the wedges, no file.
+  add_test(NAME cli_weave_preserve_surface
+    COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/keep.exo && if \"$1\" weave \"$2\" -o cli-weave/keep.exo --preserve-surface 2> cli-weave/keep.err; then exit 1; fi; grep -q 'surface must be preserved' cli-weave/keep.err && grep -q 'hex ' cli-weave/keep.err && test ! -e cli-weave/keep.exo"
+            cli_weave_preserve_surface $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
+endif()
