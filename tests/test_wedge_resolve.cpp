@@ -258,7 +258,7 @@ TEST_CASE("resolve: the C API weaves plantri surfaces and resolves their wedges"
            f, stc_status_name(st), rep.hexes, rep.wedges_formed, rep.wedges_collapsed,
            rep.wedges_driven, rep.degree2_removed, rep.degree2_formed, rep.surface_quads_removed,
            rep.surface_quads_added, st ? ": " : "", st ? stc_errmsg(ctx) : "");
-    CHECK_MESSAGE(st == STC_OK, std::string(f) + ": " + stc_errmsg(ctx));
+    CHECK_MESSAGE(st == STC_OK, (std::string(f) + ": " + stc_errmsg(ctx)));
     if (st != STC_OK) continue;
     ++woven;
     resolved += rep.wedges_formed == rep.wedges_collapsed + rep.wedges_driven + rep.wedges_met;
