@@ -113,12 +113,21 @@ void survey(const std::vector<std::string>& files, const char* what) {
 }  // namespace
 
 TEST_CASE("every plantri c3 surface weaves into a validated STC") {
-  const auto files = weave_test::list_files(STC_SHARED_DIR "/surfaces/plantri", "c3_", ".obj");
+  auto files = weave_test::list_files(STC_SHARED_DIR "/surfaces/plantri", "c3_", ".obj");
   if (files.empty()) {
     MESSAGE("skipped: ../shared/surfaces/plantri is absent");
     return;
   }
   CHECK(files.size() == 74);
+#ifndef NDEBUG
+  // Unoptimised (the sanitizer build): the searches are ~20x slower, so only the surfaces of
+  // up to 12 quads (16 of them); the Release suite surveys all 74.
+  std::vector<std::string> small;
+  for (const std::string& f : files)
+    if (f.find("c3_F14_") == std::string::npos) small.push_back(f);
+  files.swap(small);
+  MESSAGE("debug build: surveying the " << files.size() << " surfaces of up to 12 quads");
+#endif
   survey(files, "plantri c3");
 }
 
@@ -130,6 +139,10 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return;
   }
+#ifndef NDEBUG
+  MESSAGE("debug build: the gmsh surfaces are surveyed by the Release suite only");
+  return;
+#endif
   survey(files, "gmsh");
 }
 

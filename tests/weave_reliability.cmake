@@ -15,3 +15,13 @@ if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/.
     COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/keep.exo && if \"$1\" weave \"$2\" -o cli-weave/keep.exo --preserve-surface 2> cli-weave/keep.err; then exit 1; fi; grep -q 'surface must be preserved' cli-weave/keep.err && grep -q 'hex ' cli-weave/keep.err && test ! -e cli-weave/keep.exo"
             cli_weave_preserve_surface $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
 endif()
+# The fuzz targets' committed corpora (seeds and crash regressions, fuzz/corpus/*) replayed by a
+# plain main() in the ordinary suite: under ASan/UBSan in CI's sanitizer build.
+foreach(t obj off exodus hex_api weave)
+  string(REGEX REPLACE "_api$" "" corpus ${t})
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${t}.cpp
+                 ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_include_directories(fuzz_replay_${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_replay_${t} PRIVATE stc)
+  add_test(NAME fuzz_replay_${t} COMMAND fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${corpus})
+endforeach()

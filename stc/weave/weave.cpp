@@ -584,13 +584,15 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   if (const char* e = getenv("STC_SEARCH_WC")) lim.wedge_cost = float(atof(e));
   size_t expanded = 0;
   lim.deadline = deadline_;
+  const auto t_search = std::chrono::steady_clock::now();
   STC_TRY(search_.run(front_, lim, plan_, found, &expanded, d_));
   if (search_.timed_out) return time_limit();
   rep_.searches++;
   rep_.search_states += expanded;
   if (getenv("STC_WEAVE_TRACE")) {
-    fprintf(stderr, "search (wedges %d) front %zu: %s after %zu states:", wedges,
-            front_.num_front_quads(), *found ? "found" : "not found", expanded);
+    fprintf(stderr, "search (wedges %d, lazy %d) front %zu: %s after %zu states, %.2f s:", wedges,
+            int(lim.lazy), front_.num_front_quads(), *found ? "found" : "not found", expanded,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
     if (*found)
       for (const Op& o : plan_) fprintf(stderr, " %s", op_name(o.kind));
     fprintf(stderr, "\n");
