@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -74,11 +75,19 @@ void* heap_realloc(void* u, void* ptr, size_t n) {
   return q + kHeader;
 }
 
+bool g_end_to_end = true;
+
 struct Result {
   stc_status status = STC_OK;
   std::string message;
   size_t quads = 0, hexes = 0;
   double wall = 0, cpu = 0, peak_bytes = 0;
+  // End to end after the weave: smoothing (stc_smooth), the Exodus file with every variable and
+  // record (stc_write_exodus), and the check of the written file (stc_check_mesh_file); the
+  // peak over the whole pipeline.
+  double smooth = 0, write = 0, check = 0, e2e_peak_bytes = 0;
+  unsigned smooth_iterations = 0;
+  bool e2e = false;
 };
 
 // Loads a surface into a fresh context (load_fn), weaves it and measures.
@@ -119,6 +128,38 @@ Result run_once(Load load_fn, double max_seconds) {
     r.cpu = cpu_now() - c0;
     r.peak_bytes = double(heap.peak - context_bytes);
     r.hexes = rep.hexes;
+    if (r.status == STC_OK && g_end_to_end) {
+      stc_smooth_report sr;
+      std::memset(&sr, 0, sizeof sr);
+      sr.struct_size = sizeof sr;
+      double t = now();
+      stc_status st = stc_smooth(ctx, nullptr, &sr);
+      r.smooth = now() - t;
+      r.smooth_iterations = sr.iterations;
+      char path[256];
+      snprintf(path, sizeof path, "/tmp/bench_weave_%ld.exo", (long)getpid());
+      stc_write_options wo;
+      std::memset(&wo, 0, sizeof wo);
+      wo.struct_size = sizeof wo;
+      wo.overwrite = 1;
+      wo.dual_variables = 1;
+      wo.quality_variables = 1;
+      wo.summary_info = 1;
+      wo.weave_report = &rep;
+      t = now();
+      if (st == STC_OK) st = stc_write_exodus(ctx, path, &wo);
+      r.write = now() - t;
+      stc_mesh_check mc;
+      std::memset(&mc, 0, sizeof mc);
+      mc.struct_size = sizeof mc;
+      t = now();
+      if (st == STC_OK) st = stc_check_mesh_file(ctx, path, nullptr, &mc);
+      r.check = now() - t;
+      remove(path);
+      r.e2e_peak_bytes = double(heap.peak - context_bytes);
+      r.e2e = st == STC_OK;
+      if (st != STC_OK) r.status = st;
+    }
   }
   if (r.status != STC_OK) r.message = stc_errmsg(ctx);
   stc_context_destroy(ctx);
@@ -173,9 +214,16 @@ void print_row(const char* name, const Result& r, const Rates& base) {
   char ratio[32] = "-", cpu_ratio[32] = "-";
   if (base.wall > 0) snprintf(ratio, sizeof ratio, "%.2f", rate / base.wall);
   if (base.cpu > 0) snprintf(cpu_ratio, sizeof cpu_ratio, "%.2f", cpu_rate / base.cpu);
-  printf("%-22s %8zu %9zu %9.3f %9.3f %10.0f %10.0f %10.1f %7s %7s  %s\n", name, r.quads, r.hexes,
+  printf("%-22s %8zu %9zu %9.3f %9.3f %10.0f %10.0f %10.1f %7s %7s  %s", name, r.quads, r.hexes,
          r.wall, r.cpu, rate, cpu_rate, r.hexes ? r.peak_bytes / double(r.hexes) : 0.0, ratio,
          cpu_ratio, r.status == STC_OK ? "ok" : stc_status_name(r.status));
+  if (r.e2e)
+    printf("  | e2e %.3f s = weave + smooth %.3f (%u it, %.0f ns/it/hex) + write %.3f + check %.3f; "
+           "peak %.1f B/hex",
+           r.wall + r.smooth + r.write + r.check, r.smooth, r.smooth_iterations,
+           r.smooth_iterations && r.hexes ? 1e9 * r.smooth / r.smooth_iterations / double(r.hexes) : 0.0,
+           r.write, r.check, r.hexes ? r.e2e_peak_bytes / double(r.hexes) : 0.0);
+  printf("\n");
 }
 
 }  // namespace
@@ -205,8 +253,10 @@ int main(int argc, char** argv) {
       }
     } else if (!strcmp(argv[i], "--no-gmsh")) {
       gmsh = false;
+    } else if (!strcmp(argv[i], "--weave-only")) {
+      g_end_to_end = false;
     } else {
-      fprintf(stderr, "usage: %s [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh]\n",
+      fprintf(stderr, "usage: %s [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh] [--weave-only]\n",
               argv[0]);
       return 2;
     }
@@ -254,7 +304,9 @@ int main(int argc, char** argv) {
       "machine take); hexes/s from wall time, hex/s cpu from CPU time; peak B/hex = peak live "
       "bytes of the context's allocator during stc_weave (loaded surface included) / hexes; "
       "vs 10^3 = hexes/s relative to the 10^3 box woven first in this process, cpu vs = the same "
-      "from CPU time; limits: boxes %g s, gmsh %g s (0: none)\n",
+      "from CPU time; e2e (unless --weave-only) = weave, then stc_smooth, stc_write_exodus of "
+      "every variable and record, and stc_check_mesh_file, each timed, with the peak over them; "
+      "limits: boxes %g s, gmsh %g s (0: none)\n",
       box_limit, gmsh_limit);
   return failures ? 1 : 0;
 }
