@@ -85,7 +85,7 @@ Status Front::copy_from(const Front& o, Diag& d) {
   block_ = o.block_;
   stats_ = o.stats_;
   min_interior_degree_ = o.min_interior_degree_;
-  geometric_ = o.geometric_;
+  interior_slack_ = o.interior_slack_;
   return Status::ok;
 }
 
@@ -224,41 +224,9 @@ FrontEdgeId Front::edge(NodeId u, NodeId v) const {
   return FrontEdgeId();
 }
 
-int Front::void_quarters(uint32_t dart) const {
-  const uint32_t t = twin(dart);
-  const FrontQuad &p = quads_[FrontQuadId(dart >> 2)], &q = quads_[FrontQuadId(t >> 2)];
-  Vec3 pp[4], pq[4], cq{0, 0, 0};
-  for (int j = 0; j < 4; ++j) {
-    pp[j] = xyz_[p.n[j]];
-    pq[j] = xyz_[q.n[j]];
-    cq = add(cq, mul(pq[j], 0.25));
-  }
-  const Vec3 np = quad_normal(pp), nq = quad_normal(pq);
-  const Vec3 mid = mul(add(xyz_[p.n[dart & 3]], xyz_[p.n[((dart & 3) + 1) & 3]]), 0.5);
-  double c = dot(np, nq);
-  c = c > 1 ? 1 : (c < -1 ? -1 : c);
-  const double bend = std::acos(c);
-  const bool convex = dot(np, sub(cq, mid)) <= 0;
-  const double angle = convex ? M_PI - bend : M_PI + bend;
-  int r = static_cast<int>(std::lround(angle / (0.5 * M_PI)));
-  return r < 0 ? 0 : (r > 3 ? 3 : r);
-}
-
-uint32_t Front::dart_between(NodeId u, NodeId v) const {
-  const uint32_t d0 = nodes_[u].dart;
-  if (d0 == kNoDart) return kNoDart;
-  uint32_t dd = d0, g = 0;
-  do {
-    if (dart_node(twin(dd)) == v) return dd;
-    dd = rotate(dd);
-  } while (dd != d0 && ++g < kFanBound);
-  return kNoDart;
-}
-
 int Front::remaining(uint32_t dart) const {
   const FrontEdgeId e = edge(dart_node(dart), dart_node(twin(dart)));
   if (!e.valid()) return 4;
-  if (geometric_ && !(edges_[e].flags & kEdgeSurface)) return void_quarters(dart);
   return int(edges_[e].target) - int(edges_[e].hexes);
 }
 
@@ -358,24 +326,6 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
     }
     const FrontEdge& er = edges_[r];
     const int after = int(er.hexes) + 1;
-    if (geometric_ && !(er.flags & kEdgeSurface)) {
-      // The void angle at the edge decides: one quarter left means this hex finishes it.
-      const uint32_t dd = dart_between(hp.c[a], hp.c[b]);
-      const int q = dd == kNoDart ? 2 : void_quarters(dd);
-      if (held[e] == 2) {
-        if (after < min_interior_degree_) {
-          fx.refusal = Refusal::low_degree;
-          return;
-        }
-        ++fx.finished;
-        fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(q - 1) +
-                                               (after > 5 ? after - 5 : 0));
-        if (after != 4) ++fx.irregular;
-      } else if (q < 1 || after > 5) {
-        fx.overshoot = static_cast<int16_t>(fx.overshoot + (q < 1) + (after > 5 ? after - 5 : 0));
-      }
-      continue;
-    }
     if (held[e] == 2) {
       const int need = (er.flags & kEdgeSurface) ? 1 : min_interior_degree_;
       if (after < need) {
@@ -388,8 +338,7 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
       else
         fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(after - int(er.target)));
     } else if (after > int(er.target)) {
-      static const int slack = getenv("STC_SLACK") ? atoi(getenv("STC_SLACK")) : 0;
-      const int over = after - int(er.target) - ((er.flags & kEdgeSurface) ? 0 : slack);
+      const int over = after - int(er.target) - ((er.flags & kEdgeSurface) ? 0 : interior_slack_);
       if (over > 0) fx.overshoot = static_cast<int16_t>(fx.overshoot + over);
       else ++fx.irregular;
     }
@@ -867,17 +816,12 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
         return fx;
       }
       ++fx.finished;
-      if (geometric_ && !surface) {
-        fx.degree_error = static_cast<int16_t>(fx.degree_error + void_quarters(a) +
-                                               (hexes > 5 ? hexes - 5 : 0));
-        if (hexes != 4) ++fx.irregular;
-      } else if (!surface && (hexes == 3 || hexes == 5))
+      if (!surface && (hexes == 3 || hexes == 5))
         ++fx.irregular;
       else
         fx.degree_error = static_cast<int16_t>(fx.degree_error + std::abs(hexes - target));
     } else if (rb != ra && hexes > target) {
-      static const int slack = getenv("STC_SLACK") ? atoi(getenv("STC_SLACK")) : 0;
-      const int over = hexes - target - (surface ? 0 : slack);
+      const int over = hexes - target - (surface ? 0 : interior_slack_);
       if (over > 0) fx.overshoot = static_cast<int16_t>(fx.overshoot + over);
       else ++fx.irregular;
     }

@@ -210,13 +210,10 @@ class Front {
   void set_min_interior_degree(int d) { min_interior_degree_ = d; }
   int min_interior_degree() const { return min_interior_degree_; }
 
-  // Geometric targets: an interior front edge is judged by the angle its two front quads make
-  // across the void (in quarter turns, 0..3) instead of by its hex count.
-  void set_geometric(bool g) { geometric_ = g; }
-  // The void angle at the edge of a dart, rounded to quarter turns (0..3).
-  int void_quarters(uint32_t dart) const;
-  // The dart from u to v on the front, or kNoDart.
-  uint32_t dart_between(NodeId u, NodeId v) const;
+  // Hexes an interior front edge may get past its target before a placement counts as an
+  // overshoot (within the slack it counts as irregular: the edge will end with degree 5).
+  void set_interior_slack(int s) { interior_slack_ = s; }
+
 
   // A hash of the front state that does not depend on the ids of interior nodes, front quads
   // or hexes (only on the front's combinatorics, its edges' hex counts and targets, the surface
@@ -305,7 +302,7 @@ class Front {
   BlockId block_;
   FrontStats stats_;
   int min_interior_degree_ = 3;
-  bool geometric_ = false;
+  int interior_slack_ = 0;
 };
 
 }  // namespace stc

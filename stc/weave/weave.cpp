@@ -19,6 +19,9 @@ namespace stc {
 namespace {
 
 constexpr int kBuckets = 64;
+// A stuck front larger than this that the search does not close is stepped to the smallest
+// front the search reached, and searched again from there.
+constexpr size_t kStepFront = 16;
 constexpr uint32_t kNone = 0xffffffffu;
 
 // Rank of each kind among equally good operations: joins first (they shrink the front and
@@ -43,16 +46,16 @@ int base_rank(OpKind k) {
 
 // Lower is better. An operation is ideal when every edge it finishes gets its target degree,
 // no edge is pushed past its target, and a join's merged nodes lie close together.
-int score_of(OpKind k, const OpEffect& fx) {
-  static const int w_irr = getenv("STC_W_IRR") ? atoi(getenv("STC_W_IRR")) : 4;
-  static const int w_over = getenv("STC_W_OVER") ? atoi(getenv("STC_W_OVER")) : 2;
-  int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + w_over * fx.overshoot;
+// w_irr: the price of an interior edge finished with degree 3 or 5 (4 counts it as a degree
+// error; less lets the greedy close fronts with irregular edges).
+int score_of(OpKind k, const OpEffect& fx, int w_irr) {
+  int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + 2 * fx.overshoot;
   if (k == OpKind::glue && fx.merges > 0 && fx.geometry > 1.5)
     s += 2 + static_cast<int>(fx.geometry > 8 ? 8 : fx.geometry);
   return s < kBuckets - 1 ? s : kBuckets - 1;
 }
 
-bool ideal(OpKind k, const OpEffect& fx) { return score_of(k, fx) == base_rank(k); }
+bool ideal(OpKind k, const OpEffect& fx, int w_irr) { return score_of(k, fx, w_irr) == base_rank(k); }
 
 // Priority queue of front vertices: FIFO buckets by score, lazy deletion by a per-node key.
 class BucketQueue {
@@ -130,17 +133,30 @@ struct EvalMode {
   bool ideal_only = true;
   bool allow_growth = true;
   bool allow_wedges = false;
+  int w_irr = 4;  // see score_of
 };
+
+// The ways a volume is tried, in order, each within a bound on operations: the plain greedy
+// (exact targets: boxes and tiny surfaces), then two that accept irregular interior edges and
+// start over with a pillowed front once the greedy has no ideal operation (curved surfaces),
+// with and without slack on interior edges.
+struct Tuning {
+  int w_irr;
+  int slack;
+  int layers;
+};
+constexpr Tuning kTunings[] = {{4, 0, 0}, {0, 1, 1}, {0, 0, 1}};
+constexpr int kNumTunings = sizeof kTunings / sizeof kTunings[0];
 
 inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, const EvalMode& m,
                      Candidate& best) {
   const Op op{k, dart};
   const OpEffect fx = f.check(op);
   if (fx.refusal != Refusal::ok) return;
-  if (ideal_only && !ideal(k, fx)) return;
+  if (ideal_only && !ideal(k, fx, m.w_irr)) return;
   if (!m.allow_growth && fx.front_change > 0) return;
   // Outside the ideal queue a placement that grows the front pays for it.
-  const int s = score_of(k, fx) + (m.ideal_only ? 0 : 2 * (fx.front_change > 0 ? fx.front_change : 0));
+  const int s = score_of(k, fx, m.w_irr) + (m.ideal_only ? 0 : 2 * (fx.front_change > 0 ? fx.front_change : 0));
   if (s < best.score) {
     best.op = op;
     best.score = s;
@@ -222,6 +238,19 @@ class FrontSearch {
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   };
   bool timed_out = false;
+  uint32_t best_partial = kNone;  // run_lazy: state of the smallest front taken, or kNone
+
+  // The operations leading to the best partial state (false when there is none).
+  Status partial_path(Vec<Op>& out, bool* have, Diag& d) {
+    *have = false;
+    out.clear();
+    if (best_partial == kNone || best_partial >= nodes_.size()) return Status::ok;
+    STC_TRY(path_to(best_partial) == Status::ok ? Status::ok : oom(d));
+    for (size_t k = path_.size(); k-- > 0;)
+      if (!out.push_back(path_[k])) return oom(d);
+    *have = !out.empty();
+    return Status::ok;
+  }
 
   // The same best-first order, but children are not built when they are generated: their key
   // comes from the operation's checked effect (hexes it adds, front change), and a state is
@@ -231,6 +260,9 @@ class FrontSearch {
   Status run_lazy(const Limits& lim, Vec<Op>& out, bool* found, size_t* expanded,
                   const Later& later, Diag& d) {
     bool root_done = false;
+    best_partial = kNone;
+    size_t best_front = root_.num_front_quads();
+    float best_cost = 0;
     while (!heap_.empty() && *expanded < lim.budget) {
       if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
         timed_out = true;
@@ -246,6 +278,15 @@ class FrontSearch {
       if (root_done && !insert(cur_.canonical_hash(cs_))) continue;  // seen
       root_done = true;
       ++*expanded;
+      // The smallest front taken (cheapest among equals): where a search that does not close
+      // the front can leave it.
+      if (((cur_.num_front_quads() ^ root_.num_front_quads()) & 1) == 0 &&
+          (cur_.num_front_quads() < best_front ||
+          (best_partial != kNone && cur_.num_front_quads() == best_front && nodes_[s].cost < best_cost))) {
+        best_front = cur_.num_front_quads();
+        best_cost = nodes_[s].cost;
+        best_partial = s;
+      }
       STC_TRY(candidates(cur_, lim));
       const uint32_t fq = static_cast<uint32_t>(cur_.num_front_quads());
       for (const Op& op : ops_) {
@@ -439,12 +480,14 @@ class Weaver {
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
-        search_(alloc_), plan_(alloc_), stamp_(alloc_) {}
+        search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_) {}
 
   Status run();
 
  private:
   Status weave_volume(uint32_t c);
+  Status grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end);
+  Status keep_volume(uint32_t c, uint32_t first_new);
   Status step(Op op);
   Status refresh_touched();
   Status progress(bool force);
@@ -477,6 +520,7 @@ class Weaver {
   size_t hexes_before_ = 0;
   uint64_t next_progress_ = 0;
   EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
+  Vec<double> est_;      // estimated hexes of each volume
   Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
   uint32_t stamp_now_ = 0;
 };
@@ -576,12 +620,9 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
   // the greedy left, and the pass with wedges usually closes it within a few hundred states.
   lim.budget = wedges ? opt_.search_states : opt_.search_states / 10;
-  if (const char* e = getenv("STC_SEARCH_BUDGET")) lim.budget = uint32_t(atol(e));
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
-  lim.lazy = lazy && !getenv("STC_SEARCH_EAGER");
-  if (const char* e = getenv("STC_SEARCH_FW")) lim.front_weight = float(atof(e));
-  if (const char* e = getenv("STC_SEARCH_WC")) lim.wedge_cost = float(atof(e));
+  lim.lazy = lazy;
   size_t expanded = 0;
   lim.deadline = deadline_;
   const auto t_search = std::chrono::steady_clock::now();
@@ -603,10 +644,40 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
 Status Weaver::weave_volume(uint32_t c) {
   const SurfaceComponent& comp = info_.comps[c];
   const uint32_t first_new = static_cast<uint32_t>(parent_.size());
+  const size_t h0 = out_.hex_nodes.size();
+  const uint64_t s0 = steps_;
+  // Each way of weaving gets a bound on operations (a few per estimated hex and surface quad):
+  // past it, or stuck, the volume's hexes are dropped and the next way starts from the surface.
+  // The bound counts operations, not time: the result does not depend on the machine.
+  const uint64_t bound = uint64_t(2.0 * (est_[c] + comp.count)) + 4096;
+  for (int t = 0;; ++t) {
+    const bool last = t + 1 == kNumTunings;
+    const Status st = grow_volume(c, kTunings[t], last ? ~uint64_t(0) : steps_ + bound);
+    if (st == Status::ok) break;
+    if (last || st != Status::weave_failed) return st;
+    if (getenv("STC_WEAVE_TRACE"))
+      fprintf(stderr, "volume %u, way %d failed after %llu operations: %s\n", c + 1, t,
+              (unsigned long long)(steps_ - s0), d_.message());
+    d_.clear();
+    // Drop this volume's hexes (they are the last ones) and its links.
+    if (!out_.hex_nodes.resize(h0) || !out_.hex_flags.resize(h0) || !out_.hex_block.resize(h0) ||
+        !out_.link.resize(h0 * 6))
+      return d_.fail(Status::out_of_memory, "out of memory");
+    for (uint32_t k = 0; k < comp.count; ++k)
+      out_.quad_link[QuadId(info_.comp_quads[comp.first + k])] = HalfFaceId();
+  }
+  return keep_volume(c, first_new);
+}
+
+Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
+  const SurfaceComponent& comp = info_.comps[c];
+  const uint32_t first_new = static_cast<uint32_t>(parent_.size());
+  front_.set_interior_slack(tu.slack);
+  queue_mode_ = EvalMode{};
+  queue_mode_.w_irr = tu.w_irr;
   STC_TRY(front_.init(m_, info_.adj.data(), info_.comp_quads.data() + comp.first, comp.count,
                       first_new, static_cast<uint32_t>(out_.hex_nodes.size()), BlockId(c), d_));
   if (!queue_.reset(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
-  front_.set_geometric(getenv("STC_GEO") != nullptr);
   if (comp.count <= opt_.search_start_front && opt_.search_states) {
     // A small volume is closed by the search from the start: the greedy's choices on a tiny
     // irregular surface mostly make it harder.
@@ -627,11 +698,14 @@ Status Weaver::weave_volume(uint32_t c) {
         return d_.fail(Status::out_of_memory, "out of memory");
   STC_TRY(refresh_touched());
   int searches_left = 8;
-  int layers_left = getenv("STC_LAYERS") ? atoi(getenv("STC_LAYERS")) : 0;
+  int layers_left = tu.layers;
   // A front that grows past this has met no closing: no more placements that grow it.
   const size_t growth_cap = (comp.count > 64 ? comp.count : 64) * 3 / 2;
-  queue_mode_ = EvalMode{};
   while (front_.num_front_quads() > 0) {
+    if (steps_ > step_end)
+      return d_.fail(Status::weave_failed,
+                     "volume %u: no closing within %llu operations (%zu front quads left)", c + 1,
+                     (unsigned long long)step_end, front_.num_front_quads());
     const bool growth_ok = front_.num_front_quads() < growth_cap;
     if (growth_ok != queue_mode_.allow_growth) queue_mode_.allow_growth = growth_ok;
     uint32_t v;
@@ -659,8 +733,20 @@ Status Weaver::weave_volume(uint32_t c) {
       --searches_left;
       bool found = false;
       STC_TRY(search_close(false, &found, true));
-      if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found, true));
-      if (found) {
+      bool partial = false;
+      // A larger front that the search does not close is left at the smallest front it saw
+      // (without wedges first); a small one gets the full search with wedges.
+      const bool stepping = front_.num_front_quads() > kStepFront;
+      if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
+      if (!found && !partial && opt_.allow_wedges) {
+        STC_TRY(search_close(true, &found, true));
+        if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
+      }
+      if (found || partial) {
+        // A closing, or the way to the smallest front the search saw: search again from there.
+        if (partial) ++searches_left;
+        if (getenv("STC_WEAVE_TRACE") && partial)
+          fprintf(stderr, "partial: %zu ops from front %zu\n", plan_.size(), front_.num_front_quads());
         for (const Op& o : plan_) STC_TRY(step(o));
         STC_TRY(refresh_touched());
         continue;
@@ -684,32 +770,13 @@ Status Weaver::weave_volume(uint32_t c) {
           full.ideal_only = false;
           full.allow_growth = growth_ok;
           full.allow_wedges = opt_.allow_wedges;
+          full.w_irr = queue_mode_.w_irr;
           const Candidate cnd = evaluate(front_, u, full);
           if (cnd.score < best.score) best = cnd;
         }
       }
       if (best.op.kind == OpKind::none) return stuck_failure(c);
       op = best.op;
-      if (getenv("STC_WEAVE_TRACE2")) {
-        int hist[8] = {0}, refu[12] = {0};
-        for (uint32_t q = 0; q < front_.num_quad_slots(); ++q) {
-          if (!front_.quad_alive(q)) continue;
-          for (int i = 0; i < 4; ++i) {
-            int r = front_.remaining(4 * q + i);
-            hist[r < -2 ? 0 : (r > 4 ? 7 : r + 3)]++;
-            if (r <= 0) refu[int(front_.check(Op{OpKind::glue, 4 * q + uint32_t(i)}).refusal)]++;
-          }
-        }
-        fprintf(stderr, "rem hist (<=-3..>=5):");
-        for (int k = 0; k < 8; ++k) fprintf(stderr, " %d", hist[k] / 2);
-        fprintf(stderr, "  glue refusals at rem<=0:");
-        for (int k = 0; k < 11; ++k) if (refu[k]) fprintf(stderr, " %s %d", refusal_name(Refusal(k)), refu[k]);
-        fprintf(stderr, "\n");
-        const OpEffect fx = front_.check(op);
-        fprintf(stderr, "scan: %s score %d deg %d irr %d over %d dfront %d merges %d geo %.2f front %zu\n",
-                op_name(op.kind), best.score, fx.degree_error, fx.irregular, fx.overshoot,
-                fx.front_change, fx.merges, fx.geometry, front_.num_front_quads());
-      }
     }
     STC_TRY(step(op));
     if (getenv("STC_WEAVE_TRACE") && steps_ % 1000 == 0)
@@ -721,6 +788,11 @@ Status Weaver::weave_volume(uint32_t c) {
     }
     STC_TRY(refresh_touched());
   }
+  return Status::ok;
+}
+
+Status Weaver::keep_volume(uint32_t c, uint32_t first_new) {
+  (void)c;
   // Keep this volume's node merges and positions for the final resolution.
   const size_t nn = front_.num_nodes();
   if (!parent_.resize(nn) || !pos_.resize(nn))
@@ -822,7 +894,9 @@ Status Weaver::run() {
       }
     }
     l /= 4.0 * c.count;
-    estimate_ += l > 0 ? c.volume / (l * l * l) : 0;
+    const double e = l > 0 ? c.volume / (l * l * l) : 0;
+    estimate_ += e;
+    if (!est_.push_back(e)) return d_.fail(Status::out_of_memory, "out of memory starting the weave");
     quads += c.count;
   }
   if (estimate_ < 1) estimate_ = 1;

@@ -177,12 +177,35 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       return fail_restored(d.fail(Status::wedge_stuck,
                                   "wedge resolution did not finish: %zu wedges left after %u "
                                   "resolutions", ws.size(), guard));
-    const Wedge w = ws[0];
-    const Status st = resolve_one(s, w, o, wo, r, d);
-    if (st != Status::ok) {
-      d.prefix("resolving the wedge at hex %u (apex node %u, %s): ", w.hex.idx() + 1,
-               w.apex.idx() + 1, resolve_strategy_name(o.strategy));
-      return fail_restored(st);
+    // The first wedge (in hex order) that resolves; a wedge that cannot go first may go once
+    // another has gone. When none does, the first one's failure is reported.
+    Status first_failure = Status::ok;
+    Diag first_diag;
+    Wedge first_wedge;
+    bool done = false;
+    for (size_t k = 0; k < ws.size() && !done; ++k) {
+      const Wedge w = ws[k];
+      const Status st = resolve_one(s, w, o, wo, r, d);
+      if (st == Status::ok) {
+        done = true;
+        break;
+      }
+      if (st == Status::out_of_memory) return fail_restored(st);
+      if (first_failure == Status::ok) {
+        first_failure = st;
+        first_wedge = w;
+        first_diag.fail(st, "%s", d.message());
+      }
+      d.clear();
+    }
+    if (!done) {
+      d.fail(first_failure, "%s", first_diag.message());
+      d.prefix("resolving the wedge at hex %u (apex node %u, %s; none of the %zu wedges left "
+               "resolves): ",
+               first_wedge.hex.idx() + 1, first_wedge.apex.idx() + 1,
+               resolve_strategy_name(o.strategy), ws.size());
+      r.failed = first_wedge;
+      return fail_restored(first_failure);
     }
     STC_TRY(find_wedges(s, ws, d));
   }
