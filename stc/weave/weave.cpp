@@ -546,7 +546,7 @@ Status Weaver::step(Op op) {
                    (unsigned long long)max_steps_, front_.num_front_quads(),
                    out_.hex_nodes.size());
   STC_TRY(front_.apply(op, &out_, d_));
-  if ((steps_ & 255) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
+  if ((steps_ & 15) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
   if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes)
     return d_.fail(Status::limit_exceeded, "the weave needs more than max_hexes = %zu hexes",
                    opt_.max_hexes);
