@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "stc/stc.h"
+#include "tests/support/counting_heap.h"
 #include "tests/support/weave_surfaces.h"
 
 namespace {
@@ -37,43 +38,7 @@ double cpu_now() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-// Counting host allocator: a size header before every block.
-struct Heap {
-  size_t live = 0, peak = 0;
-};
-constexpr size_t kHeader = alignof(std::max_align_t) > sizeof(size_t) ? alignof(std::max_align_t)
-                                                                      : sizeof(size_t);
-void* heap_alloc(void* u, size_t n) {
-  Heap* h = static_cast<Heap*>(u);
-  char* p = static_cast<char*>(std::malloc(n + kHeader));
-  if (!p) return nullptr;
-  std::memcpy(p, &n, sizeof n);
-  h->live += n;
-  if (h->live > h->peak) h->peak = h->live;
-  return p + kHeader;
-}
-void heap_free(void* u, void* ptr) {
-  if (!ptr) return;
-  Heap* h = static_cast<Heap*>(u);
-  char* p = static_cast<char*>(ptr) - kHeader;
-  size_t n;
-  std::memcpy(&n, p, sizeof n);
-  h->live -= n;
-  std::free(p);
-}
-void* heap_realloc(void* u, void* ptr, size_t n) {
-  if (!ptr) return heap_alloc(u, n);
-  Heap* h = static_cast<Heap*>(u);
-  char* p = static_cast<char*>(ptr) - kHeader;
-  size_t old;
-  std::memcpy(&old, p, sizeof old);
-  char* q = static_cast<char*>(std::realloc(p, n + kHeader));
-  if (!q) return nullptr;
-  std::memcpy(q, &n, sizeof n);
-  h->live = h->live - old + n;
-  if (h->live > h->peak) h->peak = h->live;
-  return q + kHeader;
-}
+using testheap::Heap;
 
 bool g_end_to_end = true;
 
@@ -95,7 +60,7 @@ template <class Load>
 Result run_once(Load load_fn, double max_seconds) {
   Result r;
   Heap heap;
-  stc_allocator al = {&heap, heap_alloc, heap_realloc, heap_free};
+  stc_allocator al = testheap::allocator_of(&heap);
   stc_context_options co;
   std::memset(&co, 0, sizeof co);
   co.struct_size = sizeof co;

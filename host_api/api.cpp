@@ -1070,10 +1070,8 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     r.nodes = ctx->mesh->xyz.size();
     r.chords = ctx->dual->dual.num_chords();
     r.sheets = ctx->dual->dual.num_sheets();
-    for (stc::ChordId ch : ctx->dual->dual.chord_flags.ids()) {
-      if (ctx->dual->dual.chord_flags[ch] & stc::kChordBlind) r.blind_chords++;
-      else r.open_chords++;
-    }
+    r.blind_chords = ctx->dual->dual.num_blind_chords();
+    r.open_chords = r.chords - r.blind_chords;
     r.seams = wr.seams;
     r.merges = wr.merges;
     r.wedges_formed = wr.wedges;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "stc/stc.h"
+#include "tests/support/counting_heap.h"
 #include "tests/support/weave_surfaces.h"
 
 namespace {
@@ -97,53 +98,10 @@ void check_second_weave_succeeds(stc_context* ctx, size_t hexes) {
   CHECK_MESSAGE(stc_check(ctx) == STC_OK, std::string(stc_errmsg(ctx)));
 }
 
-// A host allocator that counts live and peak bytes (a size header before each block) and can
-// fail from the Nth allocation on. Bytes counted are the sizes stc asked for.
-struct Heap {
-  long fail_after = -1;  // allocations allowed before failing; -1: never fail
-  long calls = 0;
-  long blocks = 0;
-  size_t live = 0, peak = 0;
-};
-constexpr size_t kHeader = alignof(std::max_align_t) > sizeof(size_t) ? alignof(std::max_align_t)
-                                                                      : sizeof(size_t);
-void* heap_alloc(void* u, size_t n) {
-  Heap* h = static_cast<Heap*>(u);
-  ++h->calls;
-  if (h->fail_after >= 0 && h->calls > h->fail_after) return nullptr;
-  char* p = static_cast<char*>(std::malloc(n + kHeader));
-  if (!p) return nullptr;
-  std::memcpy(p, &n, sizeof n);
-  ++h->blocks;
-  h->live += n;
-  if (h->live > h->peak) h->peak = h->live;
-  return p + kHeader;
-}
-void heap_free(void* u, void* ptr) {
-  if (!ptr) return;
-  Heap* h = static_cast<Heap*>(u);
-  char* p = static_cast<char*>(ptr) - kHeader;
-  size_t n;
-  std::memcpy(&n, p, sizeof n);
-  --h->blocks;
-  h->live -= n;
-  std::free(p);
-}
-void* heap_realloc(void* u, void* ptr, size_t n) {
-  if (!ptr) return heap_alloc(u, n);
-  Heap* h = static_cast<Heap*>(u);
-  ++h->calls;
-  if (h->fail_after >= 0 && h->calls > h->fail_after) return nullptr;
-  char* p = static_cast<char*>(ptr) - kHeader;
-  size_t old;
-  std::memcpy(&old, p, sizeof old);
-  char* q = static_cast<char*>(std::realloc(p, n + kHeader));
-  if (!q) return nullptr;
-  std::memcpy(q, &n, sizeof n);
-  h->live = h->live - old + n;
-  if (h->live > h->peak) h->peak = h->live;
-  return q + kHeader;
-}
+using testheap::Heap;
+using testheap::heap_alloc;
+using testheap::heap_free;
+using testheap::heap_realloc;
 
 stc_context* make_context(Heap* heap, size_t memory_limit) {
   static stc_allocator al;  // copied by stc_context_create

@@ -69,9 +69,12 @@ void one_wedge(Stc& s) {
   REQUIRE(count_wedge_hexes(s) == 1);
 }
 
-void check_mesh(const Stc& s) {
+// The end state of a resolution: no wedge, the strict validator, and a valid hex mesh.
+void check_resolved(const Stc& s) {
+  CHECK(count_wedge_hexes(s) == 0);
   Mesh m;
   Diag d;
+  REQUIRE_OK(check_stc(s, kCheckStrict, d));
   REQUIRE_OK(stc_to_mesh(s, nullptr, m, d));
   geom::MeshCheckReport r;
   REQUIRE_OK(geom::check_hex_mesh(m, nullptr, r, d));
@@ -109,7 +112,6 @@ TEST_CASE("resolve: two wedges of an interior face, collapsed to the surface") {
   CHECK(r.collapsed + r.met == 2);
   CHECK(r.driven == 0);
   CHECK(v.steps >= 2);
-  CHECK(count_wedge_hexes(s) == 0);
   CHECK(count_live_hexes(s) == 60);  // the chord (1,1,*) of four hexes went
   CHECK(r.quads_collapsed == 2);     // its two end quads
   CHECK(r.quads_opened == 0);
@@ -117,9 +119,7 @@ TEST_CASE("resolve: two wedges of an interior face, collapsed to the surface") {
   CHECK(r.quads_removed == r.quads_added + 2);
   CHECK(r.changes.size() == r.quads_removed + r.quads_added);
   CHECK(r.degree2_found - r.degree2_removed == 0);
-  Diag d;
-  REQUIRE_OK(check_stc(s, kCheckStrict, d));
-  check_mesh(s);
+  check_resolved(s);
 }
 
 TEST_CASE("resolve: the wedge of a collapsed surface face, driven to the surface") {
@@ -131,15 +131,12 @@ TEST_CASE("resolve: the wedge of a collapsed surface face, driven to the surface
   CHECK(r.wedges == 1);
   CHECK(r.driven == 1);
   CHECK(r.collapsed == 0);
-  CHECK(count_wedge_hexes(s) == 0);
   CHECK(r.hexes_delta >= 0);               // driving adds hexes (none when opened at once)
   CHECK(r.quads_opened == 1);              // the wedge opens a surface quad
   CHECK(r.quads_added == r.quads_removed + 1);
   CHECK(r.cases[1] + r.cases[2] + r.cases[3] >= 1);
   CHECK(count_live_hexes(s) == 63 + uint32_t(r.hexes_delta) + 1);
-  Diag d;
-  REQUIRE_OK(check_stc(s, kCheckStrict, d));
-  check_mesh(s);
+  check_resolved(s);
 }
 
 TEST_CASE("resolve: drive-only on the two wedges of an interior face succeeds or changes nothing") {
@@ -154,9 +151,7 @@ TEST_CASE("resolve: drive-only on the two wedges of an interior face succeeds or
   const Status st = resolve_wedges(s, o, r, d);
   printf("drive-only, two wedges sharing an apex: %s %s\n", status_name(st), st == Status::ok ? "" : d.message());
   if (st == Status::ok) {
-    CHECK(count_wedge_hexes(s) == 0);
-    REQUIRE_OK(check_stc(s, kCheckStrict, d));
-    check_mesh(s);
+    check_resolved(s);
   } else {
     CHECK(std::string(d.message()).find("resolving the wedge at hex") != std::string::npos);
     CHECK(snap.same_as(s));
@@ -172,10 +167,7 @@ TEST_CASE("resolve: the default drives, and collapses only when stuck") {
   CHECK(r.wedges == 1);
   CHECK(r.driven + r.collapsed == 1);
   CHECK(r.collapsed == r.drives_undone);
-  CHECK(count_wedge_hexes(s) == 0);
-  Diag d;
-  REQUIRE_OK(check_stc(s, kCheckStrict, d));
-  check_mesh(s);
+  check_resolved(s);
 }
 
 TEST_CASE("resolve: surface-preserving mode refuses a resolution that changes the surface") {

@@ -135,6 +135,12 @@ struct DualIndex {
   Vec<QuadAdj> quad_adj;
 
   size_t num_chords() const { return chord_flags.size(); }
+  // Chords flagged kChordBlind (the others are open: both ends on the surface).
+  size_t num_blind_chords() const {
+    size_t n = 0;
+    for (ChordId c : chord_flags.ids()) n += (chord_flags[c] & kChordBlind) != 0;
+    return n;
+  }
   size_t num_sheets() const { return sheet_euler.size(); }
   size_t num_loops() const { return loop_sheet.size(); }
   size_t num_edges() const { return edge_a.size(); }

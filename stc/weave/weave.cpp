@@ -252,6 +252,21 @@ class FrontSearch {
     return Status::ok;
   }
 
+  // The next state to expand (the best key; ties to the older), or false when the heap is
+  // empty, the budget spent or the deadline passed (then timed_out is set).
+  template <class Later>
+  bool take(const Limits& lim, const Later& later, size_t expanded, uint32_t* s) {
+    if (heap_.empty() || expanded >= lim.budget) return false;
+    if ((expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
+      timed_out = true;
+      return false;
+    }
+    std::pop_heap(heap_.begin(), heap_.end(), later);
+    *s = heap_.back();
+    heap_.pop_back();
+    return true;
+  }
+
   // The same best-first order, but children are not built when they are generated: their key
   // comes from the operation's checked effect (hexes it adds, front change), and a state is
   // built by replaying its path only when it is taken, then dropped if its canonical hash was
@@ -263,14 +278,8 @@ class FrontSearch {
     best_partial = kNone;
     size_t best_front = root_.num_front_quads();
     float best_cost = 0;
-    while (!heap_.empty() && *expanded < lim.budget) {
-      if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
-        timed_out = true;
-        return Status::ok;
-      }
-      std::pop_heap(heap_.begin(), heap_.end(), later);
-      const uint32_t s = heap_.back();
-      heap_.pop_back();
+    uint32_t s;
+    while (take(lim, later, *expanded, &s)) {
       if (replay(s, cur_, d) != Status::ok) {
         d.clear();
         continue;
@@ -344,14 +353,8 @@ class FrontSearch {
     };
     timed_out = false;
     if (lim.lazy) return run_lazy(lim, out, found, expanded, later, d);
-    while (!heap_.empty() && *expanded < lim.budget) {
-      if ((*expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
-        timed_out = true;
-        return Status::ok;
-      }
-      std::pop_heap(heap_.begin(), heap_.end(), later);
-      const uint32_t s = heap_.back();
-      heap_.pop_back();
+    uint32_t s;
+    while (take(lim, later, *expanded, &s)) {
       STC_TRY(replay(s, cur_, d));
       ++*expanded;
       STC_TRY(candidates(cur_, lim));
@@ -859,11 +862,8 @@ Status Weaver::finish() {
   rep_.nodes = out_.node_xyz.size();
   rep_.chords = du.num_chords();
   rep_.sheets = du.num_sheets();
-  rep_.open_chords = rep_.blind_chords = 0;
-  for (ChordId ch : du.chord_flags.ids()) {
-    if (du.chord_flags[ch] & kChordBlind) rep_.blind_chords++;
-    else rep_.open_chords++;
-  }
+  rep_.blind_chords = du.num_blind_chords();
+  rep_.open_chords = rep_.chords - rep_.blind_chords;
   return Status::ok;
 }
 
