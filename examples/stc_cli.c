@@ -105,6 +105,13 @@ static int check_flags(int argc, char** argv, const char* const* known) {
   return 1;
 }
 
+/* stc_smooth_report.kept as a word for the JSON. */
+static const char* kept_name(int kept) {
+  static const char* const names[] = {"input", "laplacian", "untangling", "optimiser",
+                                      "optimiser after untangling"};
+  return kept >= 0 && kept <= 4 ? names[kept] : "unknown";
+}
+
 static void json_string(const char* s) {
   putchar('"');
   for (; *s; ++s) {
@@ -449,8 +456,9 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     printf("}");
     if (smooth)
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "
-             "\"iterations\": %u, \"seconds\": %.6f}",
-             sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations, sr.seconds);
+             "\"iterations\": %u, \"untangle_iterations\": %u, \"kept\": \"%s\", \"seconds\": %.6f}",
+             sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations,
+             sr.untangle_iterations, kept_name(sr.kept), sr.seconds);
     printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     printf(", \"mesh_valid\": %s, \"boundary_equals_surface\": %s, \"check\": ",
            mc.valid ? "true" : "false",

@@ -732,7 +732,7 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
     so.max_iterations = options->max_iterations;
     if (options->tolerance > 0) so.tolerance = options->tolerance;
   }
-  if (report && report->struct_size < sizeof(stc_smooth_report))
+  if (report && report->struct_size < offsetof(stc_smooth_report, untangle_iterations))
     return fail(ctx, Status::invalid_argument, "stc_smooth_report.struct_size is too small");
   if (!has_mesh(ctx) || ctx->mesh->hexes.empty())
     return fail(ctx, Status::no_mesh, "no hex mesh loaded: nothing to smooth");
@@ -756,7 +756,7 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   ctx->mesh = m;
   if (report) {
     const size_t size = report->struct_size;
-    memset(report, 0, sizeof *report);
+    memset(report, 0, size < sizeof *report ? size : sizeof *report);
     report->struct_size = size;
     report->min_scaled_jacobian_before = r.min_sj_before;
     report->min_scaled_jacobian_after = r.min_sj_after;
@@ -767,6 +767,10 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
     report->iterations = r.iterations;
     report->converged = r.converged ? 1 : 0;
     report->seconds = r.seconds;
+    if (size >= offsetof(stc_smooth_report, kept) + sizeof report->kept) {
+      report->untangle_iterations = r.untangle_iterations;
+      report->kept = r.kept;
+    }
   }
   return finish(ctx, Status::ok);
 }

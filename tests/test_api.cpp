@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -266,5 +267,67 @@ TEST_CASE("dual queries through the C API on a 3x2x1 box") {
     CHECK(n % 2 == 0);
     CHECK(n >= 8);
   }
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("stc_smooth: report sizes, the best state kept, errors leave the mesh as it was") {
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  stc_smooth_report r;
+  r.struct_size = sizeof r;
+  CHECK(stc_smooth(ctx, nullptr, &r) == STC_ERROR_NO_MESH);
+  CHECK(std::string(stc_errmsg(ctx)).find("no hex mesh") != std::string::npos);
+  // A tangled mesh from a weave (c3_F12_00000, 31 inverted hexes: tests/test_geom_smooth.cpp).
+  const std::string path =
+      std::string(STC_SOURCE_DIR) + "/tests/data/woven_c3_F12_00000_tangled.exo";
+  REQUIRE(stc_read_mesh(ctx, path.c_str(), STC_FORMAT_AUTO) == STC_OK);
+  stc_mesh_info info;
+  info.struct_size = sizeof info;
+  REQUIRE(stc_get_mesh_info(ctx, &info) == STC_OK);
+  std::vector<double> xyz0(3 * info.nodes), xyz(3 * info.nodes);
+  size_t count = 0;
+  REQUIRE(stc_get_nodes(ctx, xyz0.data(), info.nodes, &count) == STC_OK);
+  // Too small a report: refused before anything moves.
+  stc_smooth_report tiny;
+  tiny.struct_size = offsetof(stc_smooth_report, untangle_iterations) - 1;
+  CHECK(stc_smooth(ctx, nullptr, &tiny) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(stc_errmsg(ctx)).find("struct_size") != std::string::npos);
+  REQUIRE(stc_get_nodes(ctx, xyz.data(), info.nodes, &count) == STC_OK);
+  CHECK(memcmp(xyz.data(), xyz0.data(), xyz.size() * sizeof(double)) == 0);
+  // A report of the first layout (without untangle_iterations and kept) is filled up to its
+  // size and no further.
+  unsigned char old_layout[sizeof(stc_smooth_report) + 16];
+  memset(old_layout, 0xab, sizeof old_layout);
+  stc_smooth_report* old = reinterpret_cast<stc_smooth_report*>(old_layout);
+  const size_t old_size = offsetof(stc_smooth_report, untangle_iterations);
+  old->struct_size = old_size;
+  REQUIRE(stc_smooth(ctx, nullptr, old) == STC_OK);
+  CHECK(old->inverted_before == 31);
+  CHECK(old->inverted_after < 31);
+  for (size_t i = old_size; i < sizeof old_layout; ++i) CHECK(old_layout[i] == 0xab);
+  // The full report, from the same start: the same figures, and which state was kept.
+  stc_context* ctx2 = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx2) == STC_OK);
+  REQUIRE(stc_read_mesh(ctx2, path.c_str(), STC_FORMAT_AUTO) == STC_OK);
+  r.struct_size = sizeof r;
+  REQUIRE(stc_smooth(ctx2, nullptr, &r) == STC_OK);
+  MESSAGE("stc_smooth defaults on the tangled weave: inverted " << r.inverted_before << " -> "
+          << r.inverted_after << ", min scaled Jacobian " << r.min_scaled_jacobian_before
+          << " -> " << r.min_scaled_jacobian_after << ", " << r.untangle_iterations
+          << " untangling sweeps, kept state " << r.kept);
+  CHECK(r.inverted_after == old->inverted_after);
+  CHECK(r.min_scaled_jacobian_after == old->min_scaled_jacobian_after);
+  CHECK(r.inverted_after <= r.inverted_before);
+  CHECK(r.untangle_iterations > 0);
+  CHECK(r.kept >= 0);
+  CHECK(r.kept <= 4);
+  // Bad options: refused, the mesh stays where the first smoothing left it.
+  REQUIRE(stc_get_nodes(ctx, xyz0.data(), info.nodes, &count) == STC_OK);
+  stc_smooth_options bad;
+  bad.struct_size = sizeof bad - 1;
+  CHECK(stc_smooth(ctx, &bad, &r) == STC_ERROR_INVALID_ARGUMENT);
+  REQUIRE(stc_get_nodes(ctx, xyz.data(), info.nodes, &count) == STC_OK);
+  CHECK(memcmp(xyz.data(), xyz0.data(), xyz.size() * sizeof(double)) == 0);
+  stc_context_destroy(ctx2);
   stc_context_destroy(ctx);
 }

@@ -176,7 +176,8 @@ TEST_CASE("a randomly tangled box is untangled by the optimiser alone") {
   Mesh before;
   Diag d;
   REQUIRE(before.copy_from(m, d) == Status::ok);
-  SmoothOptions o;  // no Laplacian: the optimiser does the untangling
+  SmoothOptions o;  // no Laplacian, no untangling sweeps: the optimiser does the untangling
+  o.untangle_iterations = 0;
   const SmoothReport r = smooth(m, fixed, o);
   MESSAGE("box 8^3, interior nodes moved by up to 0.45 h: " << figures(r));
   REQUIRE(r.inverted_before > 0);
@@ -358,6 +359,89 @@ TEST_CASE("the worst start: every interior node at one point (box, gmsh sphere a
     CHECK(r.inverted_before > m.hexes.size() / 2);
     CHECK(r.inverted_after == 0);
     CHECK(r.converged);
+  }
+}
+
+TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") {
+  // tests/data/woven_c3_F12_00000_tangled.exo: the plantri surface c3_F12_00000 woven, its two
+  // wedges resolved and its degree-2 2-cells pillowed (stc weave --no-smooth, 2026-12-15): 52
+  // hexes inside 12 fixed surface quads, 57 free nodes, 31 hexes inverted by the weave's
+  // placement. The optimiser alone ends with more inverted hexes than it was given (40 with 20
+  // Laplacian sweeps first); the best-state rule and the untangling sweeps must end with fewer.
+  const std::string path = std::string(STC_SOURCE_DIR) + "/tests/data/woven_c3_F12_00000_tangled.exo";
+  Mesh start;
+  Diag d;
+  REQUIRE_MESSAGE(exo::read_exodus(path.c_str(), start, d) == Status::ok, d.message());
+  const Vec<uint8_t> fixed = boundary_fixed(start);
+  REQUIRE(start.hexes.size() == 52);
+  Mesh m;
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  SmoothOptions plain;
+  plain.laplacian_iterations = 20;
+  plain.untangle_iterations = 0;
+  const SmoothReport p = smooth(m, fixed, plain);
+  MESSAGE("optimiser only: " << figures(p) << ", kept state " << int(p.kept));
+  CHECK(p.inverted_before == 31);
+  CHECK(p.inverted_after <= p.inverted_before);  // the best state, not the optimiser's end
+  CHECK(p.kept != 3);                             // the optimiser's end was worse
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  SmoothOptions full = plain;
+  full.untangle_iterations = 100;
+  const SmoothReport r = smooth(m, fixed, full);
+  MESSAGE("with untangling sweeps: " << figures(r) << ", " << r.untangle_iterations
+          << " untangling sweeps, " << r.untangle_moves << " moves, kept state " << int(r.kept));
+  CHECK(r.untangle_iterations > 0);
+  CHECK(r.inverted_after < p.inverted_after);
+  MeshCheckReport cr;
+  REQUIRE(check_hex_mesh(m, nullptr, cr, d) == Status::ok);
+  CHECK(cr.quality.inverted == r.inverted_after);
+  CHECK(cr.quality.min == r.min_sj_after);
+  // Deterministic.
+  Mesh again;
+  REQUIRE(again.copy_from(start, d) == Status::ok);
+  const SmoothReport r2 = smooth(again, fixed, full);
+  CHECK(r2.inverted_after == r.inverted_after);
+  for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
+}
+
+TEST_CASE("smoothing never returns a mesh worse than it was given") {
+  // Strong perturbations, with and without the (unguarded) Laplacian: whatever the phases do,
+  // the result has at most the input's inverted hexes and, with as many, no lower min.
+  const std::string sphere = std::string(STC_SHARED_DIR) + "/meshes/hexvol_sphere.exo";
+  for (int which = 0; which < 2; ++which) {
+    Mesh base;
+    Diag d;
+    if (which == 0) {
+      make_box(base, 6);
+    } else {
+      if (!file_exists(sphere)) {
+        MESSAGE("skipped: " << sphere << " is absent");
+        continue;
+      }
+      REQUIRE_MESSAGE(exo::read_exodus(sphere.c_str(), base, d) == Status::ok, d.message());
+    }
+    const Vec<uint8_t> fixed = boundary_fixed(base);
+    const double amps[] = {0.9, 2.0, 5.0};
+    for (double amp : amps)
+      for (uint32_t lap : {0u, 20u})
+        for (uint64_t seed : {1ull, 2ull}) {
+          Mesh m;
+          REQUIRE(m.copy_from(base, d) == Status::ok);
+          perturb(m, fixed, amp, seed);
+          SmoothOptions o;
+          o.laplacian_iterations = lap;
+          o.max_iterations = 30;
+          const SmoothReport r = smooth(m, fixed, o);
+          INFO((which ? "sphere" : "box 6^3") << ", amplitude " << amp << ", " << lap
+                                              << " Laplacian sweeps, seed " << seed << ": "
+                                              << figures(r));
+          CHECK(r.inverted_after <= r.inverted_before);
+          if (r.inverted_after == r.inverted_before) CHECK(r.min_sj_after >= r.min_sj_before);
+          MeshCheckReport cr;
+          REQUIRE(check_hex_mesh(m, nullptr, cr, d) == Status::ok);
+          CHECK(cr.quality.inverted == r.inverted_after);
+          CHECK(cr.quality.min == r.min_sj_after);
+        }
   }
 }
 

@@ -44,6 +44,12 @@ struct Tet {
   int8_t role;     // -1: the node is the corner; 0..2: the node is neighbour `role`
 };
 
+// A corner determinant as a function of one of its nodes: det(x) = d0 + b . x.
+struct Affine {
+  double d0;
+  double b[3];
+};
+
 struct Eval {
   double f = 0;          // objective
   double g[3] = {};      // gradient
@@ -217,13 +223,14 @@ struct Smoother {
   const SmoothOptions& o;
   Vec<uint32_t> start, corners;  // node -> hex corners 8*hex + corner
   Vec<Tet> tets;
+  Vec<Affine> dets;  // the patch's corner determinants as affine functions of the node
   Vec<uint32_t> nbrs;
   Affected aff[8];
   uint32_t qpow;  // the objective is eta^(3 qpow) in valid patches
 
   Smoother(Mesh& mesh, const Vec<uint8_t>& f, const SmoothOptions& opt)
       : m(mesh), fixed(f), o(opt), start(mesh.xyz.raw().alloc()),
-        corners(mesh.xyz.raw().alloc()), tets(mesh.xyz.raw().alloc()),
+        corners(mesh.xyz.raw().alloc()), tets(mesh.xyz.raw().alloc()), dets(mesh.xyz.raw().alloc()),
         nbrs(mesh.xyz.raw().alloc()), qpow(opt.power / 3) {
     make_affected(aff);
   }
@@ -245,7 +252,7 @@ struct Smoother {
     for (uint32_t k = 0; k < nc; ++k) corners[start[m.hexes[HexId(k / 8)].n[k % 8].idx()]++] = k;
     for (size_t v = nn; v > 0; --v) start[v] = start[v - 1];
     start[0] = 0;
-    if (!tets.reserve(4u * max_inc) || !nbrs.reserve(3u * max_inc))
+    if (!tets.reserve(4u * max_inc) || !dets.reserve(4u * max_inc) || !nbrs.reserve(3u * max_inc))
       return d.fail(Status::out_of_memory, "out of memory for a node patch of %u hex corners",
                     max_inc);
     return Status::ok;
@@ -347,6 +354,102 @@ struct Smoother {
       }
       place(v, L, x);
       worst = fmax(worst, std::sqrt(dot(x, x)));
+    }
+    return worst;
+  }
+
+  // One untangling sweep (smooth.h: Knupp's sum_c max(0, beta - det_c), smoothed by mu = beta)
+  // over the free nodes whose patch has a corner determinant below beta; returns the largest
+  // relative move. det_c(x) = det_c(0) + b_c . x exactly, so each node is a small convex problem:
+  // up to 8 safeguarded Newton steps, each at most one edge length.
+  double untangle_sweep(double beta, size_t* moves, size_t* visits) {
+    double worst = 0;
+    const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
+    const double mu2 = beta * beta;
+    for (uint32_t v = 0; v < nn; ++v) {
+      if (!free_node(v)) continue;
+      const double L = edge_scale(v);
+      if (!(L > 0)) continue;
+      gather(v, L);
+      const size_t nt = tets.size();
+      if (!(min_det_at_origin(tets.data(), nt) < beta)) continue;
+      ++*visits;
+      dets.clear();
+      for (size_t t = 0; t < nt; ++t) {
+        const Tet& T = tets[t];
+        double C0[3], C1[3], C2[3];
+        cross(T.c[1], T.c[2], C0);
+        cross(T.c[2], T.c[0], C1);
+        cross(T.c[0], T.c[1], C2);
+        Affine a;
+        a.d0 = dot(C2, T.c[2]);
+        const double* b = T.role == 0 ? C0 : T.role == 1 ? C1 : C2;
+        for (int k = 0; k < 3; ++k) a.b[k] = T.role < 0 ? -(C0[k] + C1[k] + C2[k]) : b[k];
+        (void)dets.push_back(a);  // capacity reserved in build()
+      }
+      auto value = [&](const double x[3]) {
+        double f = 0;
+        for (const Affine& a : dets) {
+          const double t = beta - a.d0 - dot(a.b, x);
+          f += 0.5 * (t + std::sqrt(t * t + mu2));
+        }
+        return f;
+      };
+      // Stop as soon as every corner reaches beta: beyond it the smoothed function still
+      // falls a little, and following it would fling the node away.
+      auto min_det = [&](const double x[3]) {
+        double lo = INFINITY;
+        for (const Affine& a : dets) lo = fmin(lo, a.d0 + dot(a.b, x));
+        return lo;
+      };
+      double x[3] = {0, 0, 0};
+      double f = value(x);
+      for (int step = 0; step < 8 && min_det(x) < beta; ++step) {
+        double g[3] = {0, 0, 0}, h[6] = {0, 0, 0, 0, 0, 0};
+        for (const Affine& a : dets) {
+          const double t = beta - a.d0 - dot(a.b, x);
+          const double r = std::sqrt(t * t + mu2);
+          const double p1 = 0.5 * (1.0 + t / r), p2 = 0.5 * mu2 / (r * r * r);
+          int hi = 0;
+          for (int k = 0; k < 3; ++k) {
+            g[k] -= p1 * a.b[k];
+            for (int l = k; l < 3; ++l, ++hi) h[hi] += p2 * a.b[k] * a.b[l];
+          }
+        }
+        const double gn = std::sqrt(dot(g, g));
+        if (!(gn > 1e-12)) break;
+        double dir[3];
+        newton_direction(h, g, dir);
+        double slope = dot(g, dir);
+        if (!(slope < 0)) {
+          for (int k = 0; k < 3; ++k) dir[k] = -g[k] / gn;
+          slope = dot(g, dir);
+        }
+        const double dn = std::sqrt(dot(dir, dir));
+        const double limit = 1.0 - std::sqrt(dot(x, x));  // at most one edge length in all
+        if (!(limit > 1e-9)) break;
+        double alpha = dn > limit ? limit / dn : 1.0;
+        bool ok = false;
+        double y[3];
+        for (int ls = 0; ls < 30 && !ok; ++ls, alpha *= 0.5) {
+          for (int k = 0; k < 3; ++k) y[k] = x[k] + alpha * dir[k];
+          const double fy = value(y);
+          if (fy <= f + 1e-4 * alpha * slope) {
+            f = fy;
+            ok = true;
+          }
+        }
+        if (!ok) break;
+        const double moved = std::sqrt((y[0] - x[0]) * (y[0] - x[0]) + (y[1] - x[1]) * (y[1] - x[1]) +
+                                       (y[2] - x[2]) * (y[2] - x[2]));
+        for (int k = 0; k < 3; ++k) x[k] = y[k];
+        if (moved < 1e-6) break;
+      }
+      const double moved = std::sqrt(dot(x, x));
+      if (!(moved > 0)) continue;
+      place(v, L, x);
+      ++*moves;
+      worst = fmax(worst, moved);
     }
     return worst;
   }
@@ -467,6 +570,9 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
                   "smoothing tolerance %g must be >= 0, untangle epsilon %g > 0, flat epsilon %g "
                   ">= 0",
                   o.tolerance, o.untangle_epsilon, o.flat_epsilon);
+  if (o.untangle_iterations && !(o.untangle_beta > 0 && o.untangle_beta <= 1))
+    return d.fail(Status::invalid_argument, "untangling beta %g must be in (0, 1]",
+                  o.untangle_beta);
   if (o.power < 3 || o.power > 12 || o.power % 3 != 0)
     return d.fail(Status::invalid_argument, "smoothing power %u must be 3, 6, 9 or 12", o.power);
   mesh_quality(m, r.before);
@@ -477,6 +583,28 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   STC_TRY(s.build(d));
   for (uint32_t v = 0; v < m.xyz.size(); ++v) r.free_nodes += s.free_node(v);
 
+  // The best state so far (smooth.h): fewest inverted hexes, then the highest min.
+  IdVec<NodeId, Vec3> best(m.xyz.raw().alloc());
+  if (!best.copy_from(m.xyz))
+    return d.fail(Status::out_of_memory, "out of memory for a copy of %zu node positions",
+                  m.xyz.size());
+  size_t best_inverted = r.before.inverted;
+  double best_min = r.before.min;
+  uint8_t best_kept = 0;
+  bool best_is_current = true;
+  const auto consider = [&](uint8_t stage, const QualityStats& q) {
+    // Ties go to the later state (the optimiser improves more than the min).
+    if (q.inverted < best_inverted || (q.inverted == best_inverted && q.min >= best_min)) {
+      best_inverted = q.inverted;
+      best_min = q.min;
+      best_kept = stage;
+      best_is_current = true;
+      return best.copy_from(m.xyz);
+    }
+    best_is_current = false;
+    return true;
+  };
+
   const Clock::time_point tl = Clock::now();
   for (uint32_t it = 0; it < o.laplacian_iterations && r.free_nodes; ++it) {
     ++r.laplacian_iterations;
@@ -486,32 +614,71 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     }
   }
   r.laplacian_seconds = seconds_since(tl);
+  QualityStats q;
+  if (r.laplacian_iterations) {
+    mesh_quality(m, q);
+    if (!consider(1, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+  } else {
+    q = r.before;
+  }
 
-  const Clock::time_point topt = Clock::now();
   Vec<uint8_t> active(m.xyz.raw().alloc());
   if (!active.resize(m.xyz.size()))
     return d.fail(Status::out_of_memory, "out of memory for the flags of %zu nodes", m.xyz.size());
-  for (uint32_t v = 0; v < m.xyz.size(); ++v) active[v] = s.free_node(v) ? 1 : 0;
-  for (uint32_t it = 0; it < o.max_iterations && r.free_nodes; ++it) {
-    ++r.iterations;
-    // The floor is the mesh's min scaled Jacobian at the start of the sweep: a move may lower
-    // the min of its own patch, but never below the floor, so the mesh's min never decreases.
-    double floor_sj = -INFINITY;
-    if (o.keep_min_quality) {
-      QualityStats q;
-      mesh_quality(m, q);
-      floor_sj = q.min;
+  const auto optimise = [&]() {
+    const Clock::time_point topt = Clock::now();
+    for (uint32_t v = 0; v < m.xyz.size(); ++v) active[v] = s.free_node(v) ? 1 : 0;
+    r.converged = false;
+    for (uint32_t it = 0; it < o.max_iterations && r.free_nodes; ++it) {
+      ++r.iterations;
+      // The floor is the mesh's min scaled Jacobian at the start of the sweep: a move may lower
+      // the min of its own patch, but never below the floor, so the mesh's min never decreases.
+      double floor_sj = -INFINITY;
+      if (o.keep_min_quality) {
+        QualityStats qs;
+        mesh_quality(m, qs);
+        floor_sj = qs.min;
+      }
+      r.last_max_move = s.optimise_sweep(active, floor_sj, &r.moves, &r.node_visits);
+      if (r.last_max_move <= o.tolerance) {
+        r.converged = true;
+        break;
+      }
     }
-    r.last_max_move = s.optimise_sweep(active, floor_sj, &r.moves, &r.node_visits);
-    if (r.last_max_move <= o.tolerance) {
-      r.converged = true;
-      break;
+    if (!r.free_nodes) r.converged = true;
+    r.optimise_seconds += seconds_since(topt);
+  };
+  optimise();
+  mesh_quality(m, r.after);
+  if (!consider(3, r.after)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+
+  // Inverted hexes left: untangling sweeps from the best state, then the optimiser once more.
+  if (o.untangle_iterations && r.free_nodes && best_inverted) {
+    const Clock::time_point tu = Clock::now();
+    if (!best_is_current) (void)m.xyz.copy_from(best);  // same size: no allocation
+    QualityStats q2 = best_kept == 3 ? r.after : QualityStats();
+    if (best_kept != 3) mesh_quality(m, q2);
+    size_t untangle_visits = 0;
+    for (uint32_t it = 0; it < o.untangle_iterations && q2.inverted; ++it) {
+      ++r.untangle_iterations;
+      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves, &untangle_visits);
+      mesh_quality(m, q2);
+      if (!consider(2, q2)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+      if (moved <= o.tolerance) break;
+    }
+    r.untangle_seconds = seconds_since(tu);
+    if (best_kept == 2) {
+      // The optimiser goes on from the best untangling sweep.
+      if (!best_is_current) (void)m.xyz.copy_from(best);
+      optimise();
+      mesh_quality(m, r.after);
+      if (!consider(4, r.after))
+        return d.fail(Status::out_of_memory, "out of memory for node positions");
     }
   }
-  if (!r.free_nodes) r.converged = true;
-  r.optimise_seconds = seconds_since(topt);
-
+  if (!best_is_current) (void)m.xyz.copy_from(best);
   mesh_quality(m, r.after);
+  r.kept = best_kept;
   r.min_sj_after = r.after.min;
   r.inverted_after = r.after.inverted;
   r.seconds = seconds_since(t0);

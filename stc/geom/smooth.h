@@ -33,6 +33,9 @@ namespace geom {
 // sweep), so the mesh's min scaled Jacobian never decreases from sweep to sweep once the mesh is
 // valid. Tangled patches use eta^3 whatever the power (a high power of a regularised, badly
 // inverted corner could overflow) and accept any step that lowers their objective.
+// Whatever the phases do, the result is the best state seen (fewest inverted hexes, then the
+// highest min scaled Jacobian) among the input, the end of each phase and each untangling
+// sweep: smoothing never returns a mesh worse than it was given.
 struct SmoothOptions {
   // Gauss-Seidel Laplacian sweeps before the optimiser (node to the mean of its edge
   // neighbours). Plain Laplacian can fold hexes near concave boundaries; the optimiser follows.
@@ -47,6 +50,17 @@ struct SmoothOptions {
   double flat_epsilon = 1e-2;     // eps of valid patches with a nearly flat corner, >= 0
   // Exponent of eta in valid patches: 3, 6, 9 or 12 (tangled patches always use 3).
   uint32_t power = 6;
+  // Untangling sweeps, run only when the optimiser leaves inverted hexes (a mesh it untangles
+  // never sees them), from the best state so far; when a sweep beats that state the optimiser
+  // runs once more from the best sweep. Each free node of a patch with a corner determinant
+  // below beta (in units of the node's mean edge length cubed; the unit cube corner has 1) moves
+  // to the minimum of Knupp's untangling function sum_c max(0, beta - det_c), smoothed as
+  // (t + sqrt(t^2 + mu^2)) / 2. A corner determinant is affine in the position of any one of
+  // the hex's nodes (a rank-one change of the corner frame), so the function is convex per node
+  // and a few Newton steps reach its minimum: unlike the mean-ratio objective it has no shape
+  // term that can prefer a folded corner. 0 sweeps skips the phase.
+  uint32_t untangle_iterations = 100;
+  double untangle_beta = 0.05;
 };
 
 struct SmoothReport {
@@ -55,14 +69,19 @@ struct SmoothReport {
   QualityStats before, after;
   size_t free_nodes = 0;                // nodes that may move (not fixed, in some hex)
   uint32_t laplacian_iterations = 0;    // sweeps done
-  uint32_t iterations = 0;              // optimiser sweeps done
+  uint32_t untangle_iterations = 0;     // untangling sweeps done
+  size_t untangle_moves = 0;            // node moves of the untangling sweeps
+  uint32_t iterations = 0;              // optimiser sweeps done (both runs)
   size_t moves = 0;                     // accepted optimiser node moves, all sweeps
   size_t node_visits = 0;               // optimiser node visits, all sweeps (converged nodes
                                         // are not revisited until a neighbour moves)
   double last_max_move = 0;             // largest relative move of the last optimiser sweep
   bool laplacian_converged = false;     // the Laplacian stopped by the tolerance
   bool converged = false;               // the optimiser stopped by the tolerance
-  double seconds = 0, laplacian_seconds = 0, optimise_seconds = 0;
+  // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep,
+  // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
+  uint8_t kept = 3;
+  double seconds = 0, laplacian_seconds = 0, untangle_seconds = 0, optimise_seconds = 0;
 };
 
 // Moves the nodes with fixed[i] == 0 (fixed has one entry per node; nodes in no hex never move).

@@ -95,10 +95,19 @@ typedef struct stc_smooth_report {
   uint32_t laplacian_iterations, iterations;
   int converged;
   double seconds;
+  /* Added after 0.1.0; a report whose struct_size ends before them is accepted, without them: */
+  uint32_t untangle_iterations; /* untangling sweeps, run only when the optimiser left inverted
+                                   hexes */
+  int kept;                     /* the state returned, the best seen (fewest inverted hexes, then
+                                   highest min): 0 the input, 1 after the Laplacian, 2 an
+                                   untangling sweep, 3 the optimiser's end, 4 the optimiser's
+                                   second run after untangling */
 } stc_smooth_report;
 
 /* Moves the interior nodes of the current hex mesh (boundary nodes stay exactly where they are)
- * by Laplacian smoothing, then untangling and shape optimisation of the corner mean ratio.
+ * by Laplacian smoothing, then untangling and shape optimisation of the corner mean ratio, then,
+ * if hexes are still inverted, untangling sweeps (Knupp's max(0, beta - det) per node) and the
+ * optimiser again. The result is never worse than the input: the best state seen is kept.
  * Inverted hexes that remain are reported in report->inverted_after, not as an error.
  * options and report may be NULL. */
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report);
