@@ -296,7 +296,7 @@ TEST_CASE("stc_smooth: report sizes, the best state kept, errors leave the mesh 
   CHECK(memcmp(xyz.data(), xyz0.data(), xyz.size() * sizeof(double)) == 0);
   // A report of the first layout (without untangle_iterations and kept) is filled up to its
   // size and no further.
-  unsigned char old_layout[sizeof(stc_smooth_report) + 16];
+  alignas(stc_smooth_report) unsigned char old_layout[sizeof(stc_smooth_report) + 16];
   memset(old_layout, 0xab, sizeof old_layout);
   stc_smooth_report* old = reinterpret_cast<stc_smooth_report*>(old_layout);
   const size_t old_size = offsetof(stc_smooth_report, untangle_iterations);
