@@ -1,5 +1,6 @@
-// libFuzzer target: stc_load_hex_mesh + stc_check on arbitrary small hex soups, and
-// stc_load_surface on quad soups. Bytes choose the node count and the connectivity.
+// libFuzzer target: stc_load_hex_mesh + stc_check + stc_smooth (a few sweeps of every phase) on
+// arbitrary small hex soups, and stc_load_surface on quad soups. Bytes choose the node count,
+// the connectivity and whether the nodes are jittered (tangled meshes for the untangler).
 #include <cstdint>
 #include <cstring>
 
@@ -20,6 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     xyz[3 * i + 1] = (i / 4) % 4;
     xyz[3 * i + 2] = i / 16;
   }
+  if (data[1] & 2)  // jitter: the grid tangles, smoothing's untangling phases get work
+    for (uint32_t i = 0; i < num_nodes && 2 + i < size; ++i) xyz[3 * i + (i % 3)] += (data[2 + i] % 7) * 0.3 - 0.9;
   stc_context* ctx = nullptr;
   if (stc_context_create(nullptr, &ctx) != STC_OK) return 0;
   if (surface) {
@@ -30,6 +33,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     memset(&c, 0, sizeof c);
     c.struct_size = sizeof c;
     (void)stc_get_dual_counts(ctx, &c);
+    stc_smooth_options so;
+    memset(&so, 0, sizeof so);
+    so.struct_size = sizeof so;
+    so.laplacian_iterations = 2;
+    so.max_iterations = 3;
+    stc_smooth_report sr;
+    memset(&sr, 0, sizeof sr);
+    sr.struct_size = sizeof sr;
+    (void)stc_smooth(ctx, &so, &sr);
+    (void)stc_check(ctx);
   }
   stc_context_destroy(ctx);
   return 0;
