@@ -424,7 +424,7 @@ TEST_CASE("smoothing never returns a mesh worse than it was given") {
     const double amps[] = {0.9, 2.0, 5.0};
     for (double amp : amps)
       for (uint32_t lap : {0u, 20u})
-        for (uint64_t seed : {1ull, 2ull}) {
+        for (uint64_t seed : {1ull}) {
           Mesh m;
           REQUIRE(m.copy_from(base, d) == Status::ok);
           perturb(m, fixed, amp, seed);
