@@ -800,7 +800,7 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
   uint8_t zc[4], yc[4];
   wedge_corners(w, zc, yc);
   const Hex8& hx = s.hex_nodes[wh];
-  const NodeId y0 = hx.n[yc[0]], y2 = hx.n[yc[2]];
+  const NodeId y0 = hx.n[yc[0]], y2 = hx.n[yc[2]], y1 = hx.n[yc[1]], y3 = hx.n[yc[3]];
   const HalfFaceId hy = half_face(wh, w.base_face);
   const Link ly = s.link[hy];
   const Link la = s.link[half_face(wh, w.sides[0])], lb = s.link[half_face(wh, w.sides[1])];
@@ -816,6 +816,9 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
   QuadId qy;
   Wedge other;  // the meeting wedge, when the previous hex is one
   bool meet = false;
+  // The meeting wedge's apex lies over the other diagonal of the shared face (the two folds
+  // cross): that diagonal is merged too, so the shared face shrinks to one edge.
+  bool crossed = false;
   if (ly.is_half_face()) {
     prev = hex_of(ly.half_face());
     if (s.hex_flags[prev] & kHexWedge) {
@@ -831,27 +834,49 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
       uint8_t pzc[4], pyc[4];
       if (ok) wedge_corners(pw, pzc, pyc);
       const Hex8& px = s.hex_nodes[prev];
-      if (!ok || pw.base_face != local_face(ly.half_face()) ||
-          !((px.n[pyc[0]] == y0 && px.n[pyc[2]] == y2) || (px.n[pyc[0]] == y2 && px.n[pyc[2]] == y0)))
+      if (!ok || pw.base_face != local_face(ly.half_face()))
         return d.fail(Status::unsupported,
                       "collapse_wedge at hex %u: the previous hex %u on the base chord is a wedge "
-                      "whose blade crosses this one (two wedges meeting out of line): not handled",
+                      "whose base chord is another (it does not face this one): not handled",
                       wh.idx() + 1, prev.idx() + 1);
+      const bool in_line =
+          (px.n[pyc[0]] == y0 && px.n[pyc[2]] == y2) || (px.n[pyc[0]] == y2 && px.n[pyc[2]] == y0);
+      crossed = !in_line && ((px.n[pyc[0]] == y1 && px.n[pyc[2]] == y3) ||
+                             (px.n[pyc[0]] == y3 && px.n[pyc[2]] == y1));
+      if (!in_line && !crossed)
+        return d.fail(Status::unsupported,
+                      "collapse_wedge at hex %u: the previous hex %u on the base chord is a wedge "
+                      "whose apex lies over no diagonal of the shared face: not handled",
+                      wh.idx() + 1, prev.idx() + 1);
+      // Either wedge glued across a side face into the other: the pairwise glue would leave a
+      // link into a removed hex.
+      for (int k = 0; k < 4; ++k) {
+        const Link lw = s.link[half_face(wh, w.sides[k])], lp = s.link[half_face(prev, pw.sides[k])];
+        if ((lw.is_half_face() && hex_of(lw.half_face()) == prev) ||
+            (lp.is_half_face() && hex_of(lp.half_face()) == wh))
+          return d.fail(Status::unsupported,
+                        "collapse_wedge at hex %u: the meeting wedge hex %u is also across a side "
+                        "face: not handled", wh.idx() + 1, prev.idx() + 1);
+      }
       other = pw;
       meet = true;
     }
   } else {
     qy = ly.quad();
   }
-  if (merge_conflict(s, y0, y2, wh, prev, qy, why, sizeof why))
+  if (merge_conflict(s, y0, y2, wh, prev, qy, why, sizeof why) ||
+      (crossed && merge_conflict(s, y1, y3, wh, prev, qy, why, sizeof why)))
     return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
   Vec<uint8_t> surf(s.alloc());
   STC_TRY(surface_node_mask(s, surf, d));
-  if (!qy.valid() && surf[y0.idx()] && surf[y2.idx()])
-    return d.fail(Status::invalid_argument,
-                  "collapse_wedge at hex %u: the base face joins surface nodes %u and %u "
-                  "diagonally: merging them would pinch the surface",
-                  wh.idx() + 1, y0.idx() + 1, y2.idx() + 1);
+  for (int k = 0; k < (crossed ? 2 : 1); ++k) {
+    const NodeId u = k ? y1 : y0, v = k ? y3 : y2;
+    if (!qy.valid() && surf[u.idx()] && surf[v.idx()])
+      return d.fail(Status::invalid_argument,
+                    "collapse_wedge at hex %u: the base face joins surface nodes %u and %u "
+                    "diagonally: merging them would pinch the surface",
+                    wh.idx() + 1, u.idx() + 1, v.idx() + 1);
+  }
   const uint32_t index = step.index;
   step = WedgeStep{};
   step.index = index;
@@ -891,6 +916,10 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
     glue(s, pa, pb);
     glue(s, pc, pd);
     kill_hex(s, ph);
+    if (crossed) {
+      s.node_xyz[y1] = merged_position(s, surf, y1, y3);
+      merge_nodes(s, y1, y3);
+    }
     step.resolved = true;
     step.second = other;
   } else if (qy.valid()) {

@@ -211,10 +211,12 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   }
 
   if (o.remove_degree2) {
+    // Face digons without a degree-2 2-cell are left by a crossed pair (two wedges meeting out
+    // of line): its shared face shrinks to one edge, and two faces around it share two edges.
     Degree2Count before;
-    STC_TRY(count_degree2(s, before, d));
+    STC_TRY(count_degree2(s, before, d, true));
     r.degree2_found = before.two_cells;
-    if (before.two_cells) {
+    if (before.two_cells || before.face_digons > before.surface_digons) {
       uint32_t found = 0;
       const Status st = remove_degree2(s, wo, &found, &r.pillows, d);
       if (st != Status::ok) return fail_restored(st);
