@@ -917,8 +917,11 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
     glue(s, pc, pd);
     kill_hex(s, ph);
     if (crossed) {
-      s.node_xyz[y1] = merged_position(s, surf, y1, y3);
-      merge_nodes(s, y1, y3);
+      // A surface node keeps its id (and place): the surface quads around it stay input quads.
+      const bool keep1 = surf[y1.idx()] || !surf[y3.idx()];
+      const NodeId keep = keep1 ? y1 : y3, drop = keep1 ? y3 : y1;
+      s.node_xyz[keep] = merged_position(s, surf, keep, drop);
+      merge_nodes(s, keep, drop);
     }
     step.resolved = true;
     step.second = other;

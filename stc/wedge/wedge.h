@@ -214,9 +214,16 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // its faces: the two wedges come round to each other) and its apex lies over the diagonal this
 // step merges, it is folded at both ends and goes too (its side faces glued the same way): both
 // wedges are resolved (step.resolved, step.second the other one), the paper's rare case of a
-// wedge driven into the blade of another. Refused (nothing changed) when two surface quads would
-// be glued, a hex would be glued to itself, another hex would lose a node, or two wedges meet out
-// of line (unsupported).
+// wedge driven into the blade of another. When the two folds cross (the other wedge's apex lies
+// over the other diagonal of the shared base face, "two wedges meeting out of line"), both
+// diagonals are merged (node_a/node_b name the one under this apex; of the other, a surface
+// node, else the node under blade_end[0], is kept) and both wedges go the same way: the shared
+// face shrinks to one edge, no surface quad is removed, and face digons may be left around
+// that edge (resolve_wedges pillows them). Refused (nothing changed) when two surface quads
+// would be glued, a hex would be glued to itself, another hex would lose a node, or either
+// merged diagonal joins two surface nodes; unsupported when the previous hex is a wedge whose
+// base chord is another (this base face is its side face) or when the two wedges are also
+// glued across a side face.
 Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& step, Diag& d);
 
 // A resolution (collapse or drive repeated until the surface): totals.
@@ -417,7 +424,8 @@ struct ResolutionReport {
 };
 
 // Resolves every wedge of s (find_wedges, in hex order, one at a time), then removes degree-2
-// 2-cells, compacts s (ids renumbered) and checks it strictly. On failure s is as it was.
+// 2-cells and interior face digons, compacts s (ids renumbered) and checks it strictly. On
+// failure s is as it was.
 Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d);
 
 // ---- Coarsening and refining a completed mesh (refine_coarsen.cpp) ------------------------------
