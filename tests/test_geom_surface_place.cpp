@@ -104,7 +104,7 @@ TEST_CASE("a changed boundary: input nodes restored exactly, a new node spread o
   REQUIRE(replaced == 4);
   SurfacePlaceReport r;
   Diag d;
-  REQUIRE_MESSAGE(place_on_input_surface(xyz, boundary, n_in, input_xyz, input_quads,
+  REQUIRE_MESSAGE(place_on_input_surface(xyz, boundary, nullptr, n_in, input_xyz, input_quads,
                                          SurfacePlaceOptions(), r, d) == Status::ok,
                   d.message());
   CHECK(r.restored == 1);
@@ -131,10 +131,10 @@ TEST_CASE("bad arguments are refused with the offending quad named") {
   REQUIRE(boundary.copy_from(input_quads));
   SurfacePlaceReport r;
   Diag d;
-  CHECK(place_on_input_surface(xyz, boundary, 27, input_xyz, input_quads, SurfacePlaceOptions(),
+  CHECK(place_on_input_surface(xyz, boundary, nullptr, 27, input_xyz, input_quads, SurfacePlaceOptions(),
                                r, d) == Status::invalid_argument);
   boundary[QuadId(5)].n[2] = NodeId(99);
-  CHECK(place_on_input_surface(xyz, boundary, 26, input_xyz, input_quads, SurfacePlaceOptions(),
+  CHECK(place_on_input_surface(xyz, boundary, nullptr, 26, input_xyz, input_quads, SurfacePlaceOptions(),
                                r, d) == Status::index_out_of_range);
   CHECK(std::string(d.message()).find("boundary quad 6") != std::string::npos);
   // Nothing moved.

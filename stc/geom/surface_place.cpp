@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stc/geom/quality.h"
+
 namespace stc {
 namespace geom {
 
@@ -20,13 +22,23 @@ inline double dist2(const Vec3& a, const Vec3& b) {
 }
 
 struct Tri {
-  Vec3 a, b, c;
+  Vec3 a, b, c, lo, hi;  // corners and bounding box
 };
+
+Tri make_tri(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return Tri{a, b, c, Vec3{fmin(a.x, fmin(b.x, c.x)), fmin(a.y, fmin(b.y, c.y)), fmin(a.z, fmin(b.z, c.z))},
+             Vec3{fmax(a.x, fmax(b.x, c.x)), fmax(a.y, fmax(b.y, c.y)), fmax(a.z, fmax(b.z, c.z))}};
+}
 
 Vec3 project(const Vec<Tri>& tris, const Vec3& p) {
   Vec3 best = p;
   double bd = INFINITY;
   for (const Tri& t : tris) {
+    // A triangle cannot be closer than its bounding box.
+    const double dx = fmax(0.0, fmax(t.lo.x - p.x, p.x - t.hi.x));
+    const double dy = fmax(0.0, fmax(t.lo.y - p.y, p.y - t.hi.y));
+    const double dz = fmax(0.0, fmax(t.lo.z - p.z, p.z - t.hi.z));
+    if (dx * dx + dy * dy + dz * dz >= bd) continue;
     const Vec3 q = closest_point_on_triangle(p, t.a, t.b, t.c);
     const double dq = dist2(p, q);
     if (dq < bd) {
@@ -63,7 +75,8 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 }
 
 Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad4>& boundary,
-                              uint32_t input_nodes, const IdVec<NodeId, Vec3>& input_xyz,
+                              const Vec<Hex8>* hexes, uint32_t input_nodes,
+                              const IdVec<NodeId, Vec3>& input_xyz,
                               const IdVec<QuadId, Quad4>& input_quads,
                               const SurfacePlaceOptions& o, SurfacePlaceReport& r, Diag& d) {
   r = SurfacePlaceReport();
@@ -117,7 +130,7 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
     Vec3 c{0, 0, 0};
     for (int i = 0; i < 4; ++i) c = add_scaled(c, input_xyz[qd.n[i]], 0.25);
     for (int i = 0; i < 4; ++i)
-      (void)tris.push_back(Tri{input_xyz[qd.n[i]], input_xyz[qd.n[(i + 1) % 4]], c});
+      (void)tris.push_back(make_tri(input_xyz[qd.n[i]], input_xyz[qd.n[(i + 1) % 4]], c));
   }
   // Boundary-edge neighbours of the nodes to place (CSR; an edge is in two quads, so each
   // neighbour appears twice: duplicates are removed per node).
@@ -159,6 +172,37 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
     xyz[NodeId(v)] = q;
     ++r.placed;
   }
+  // Hexes at each node to place (for the guard).
+  Vec<uint32_t> hstart(al), hlist(al);
+  if (hexes) {
+    for (const Hex8& h : *hexes)
+      for (int i = 0; i < 8; ++i)
+        if (!h.n[i].valid() || h.n[i].idx() >= nn)
+          return d.fail(Status::index_out_of_range, "a hex node is outside 1..%zu", nn);
+    if (!hstart.assign(nn + 1, 0)) return d.fail(Status::out_of_memory, "out of memory for node hexes");
+    for (const Hex8& h : *hexes)
+      for (int i = 0; i < 8; ++i)
+        if (role[h.n[i].idx()] == 2) ++hstart[h.n[i].idx() + 1];
+    for (size_t v = 0; v < nn; ++v) hstart[v + 1] += hstart[v];
+    Vec<uint32_t> fill(al);
+    if (!hlist.resize(hstart[nn]) || !fill.copy_from(hstart))
+      return d.fail(Status::out_of_memory, "out of memory for node hexes");
+    for (uint32_t k = 0; k < hexes->size(); ++k)
+      for (int i = 0; i < 8; ++i) {
+        const uint32_t v = (*hexes)[k].n[i].idx();
+        if (role[v] == 2) hlist[fill[v]++] = k;
+      }
+  }
+  const auto worst_at = [&](uint32_t v) {
+    double lo = INFINITY;
+    for (uint32_t k = hstart[v]; k < hstart[v + 1]; ++k) {
+      const Hex8& h = (*hexes)[hlist[k]];
+      Vec3 p[8];
+      for (int i = 0; i < 8; ++i) p[i] = xyz[h.n[i]];
+      lo = fmin(lo, hex_scaled_jacobian(p));
+    }
+    return lo;
+  };
   for (uint32_t it = 0; it < o.sweeps; ++it) {
     ++r.sweeps;
     for (uint32_t v = 0; v < nn; ++v) {
@@ -166,7 +210,13 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
       Vec3 m{0, 0, 0};
       for (uint32_t k = 0; k < count[v]; ++k)
         m = add_scaled(m, xyz[NodeId(nbr[start[v] + k])], 1.0 / count[v]);
+      const Vec3 was = xyz[NodeId(v)];
+      const double before = hexes ? worst_at(v) : 0.0;
       xyz[NodeId(v)] = project(tris, m);
+      if (hexes && worst_at(v) < before) {
+        xyz[NodeId(v)] = was;
+        ++r.rejected;
+      }
     }
   }
   return Status::ok;

@@ -14,6 +14,7 @@ struct SurfacePlaceReport {
   uint32_t restored = 0;      // input nodes that had moved and were put back exactly
   uint32_t placed = 0;        // new boundary nodes placed on the input surface
   uint32_t sweeps = 0;        // surface Laplacian sweeps done
+  uint32_t rejected = 0;      // guarded sweep moves refused (a hex at the node got worse)
   double max_offset = 0;      // largest distance of a new node from the input surface before
 };
 
@@ -21,7 +22,9 @@ struct SurfacePlaceOptions {
   uint32_t sweeps = 10;       // surface Laplacian sweeps of the new nodes (0: projection only)
 };
 
-// xyz: the node positions of the result, changed in place; boundary: its boundary quads.
+// xyz: the node positions of the result, changed in place; boundary: its boundary quads;
+// hexes: the result's hexes (may be null), which makes the sweeps guarded: a sweep moves a node
+// only when the min scaled Jacobian of the hexes at it does not drop.
 // Node v < input_nodes is the input node v (ids below input_nodes were kept by the operations
 // that changed the surface; the callers guarantee it). Every node of a boundary quad is placed:
 //   - an input node that lies on an input quad goes back to input_xyz[v] exactly, so the
@@ -34,7 +37,8 @@ struct SurfacePlaceOptions {
 // non-planar quad has no flat closest point). Interior nodes do not move. Errors:
 // index_out_of_range (a quad node beyond xyz or input_xyz), out_of_memory.
 Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad4>& boundary,
-                              uint32_t input_nodes, const IdVec<NodeId, Vec3>& input_xyz,
+                              const Vec<Hex8>* hexes, uint32_t input_nodes,
+                              const IdVec<NodeId, Vec3>& input_xyz,
                               const IdVec<QuadId, Quad4>& input_quads,
                               const SurfacePlaceOptions& o, SurfacePlaceReport& r, Diag& d);
 

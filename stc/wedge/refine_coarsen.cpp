@@ -9,6 +9,7 @@
 #include "stc/geom/mesh_check.h"
 #include "stc/geom/quality.h"
 #include "stc/geom/smooth.h"
+#include "stc/geom/surface_place.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
@@ -23,26 +24,9 @@ double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 Vec3 cross(Vec3 a, Vec3 b) { return Vec3{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 
-// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+// Closest point to p on triangle abc: stc/geom/surface_place.h.
 Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = sub(p, b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return add(a, mul(ab, d1 / (d1 - d3)));
-  const Vec3 cp = sub(p, c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return add(a, mul(ac, d2 / (d2 - d6)));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
-  const double den = 1.0 / (va + vb + vc);
-  return add(a, add(mul(ab, vb * den), mul(ac, vc * den)));
+  return geom::closest_point_on_triangle(p, a, b, c);
 }
 
 // The surface before an operation, as triangles (four per quad, around its centre): the place

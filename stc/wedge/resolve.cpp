@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "stc/check/check.h"
+#include "stc/geom/surface_place.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
@@ -148,6 +149,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   r.degree2_max = r.degree2_found = r.degree2_removed = r.pillows = 0;
   r.quads_removed = r.quads_added = r.quads_collapsed = r.quads_opened = 0;
   r.hexes_delta = 0;
+  r.surface_nodes_restored = r.surface_nodes_placed = 0;
   r.changes.clear();
   r.failed = Wedge{};
   if (!s.dual_valid) STC_TRY(build_wedge_dual(s, d));
@@ -155,6 +157,12 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   STC_TRY(original.save(s, d));
   Vec<KeyedQuad> input(s.alloc()), output(s.alloc());
   STC_TRY(sorted_quads(s, input, d));
+  // The input surface as it was, for placing the nodes of a changed boundary on it.
+  IdVec<NodeId, Vec3> input_xyz(s.alloc());
+  IdVec<QuadId, Quad4> input_quads(s.alloc());
+  if (!input_xyz.copy_from(s.node_xyz) || !input_quads.copy_from(s.quad_nodes))
+    return d.fail(Status::out_of_memory, "out of memory copying the input surface");
+  const uint32_t input_nodes = static_cast<uint32_t>(s.node_xyz.size());
   Counter counter;
   counter.host = &o.wedge;
   counter.rep = &r;
@@ -244,6 +252,22 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       ++i;
       ++j;
     }
+  }
+  // Node ids below input_nodes are still the nodes they were (the operations append nodes and
+  // merge into kept ids; only compaction renumbers), so the changed boundary can be put on the
+  // input surface now: kept input nodes exactly where they were, the others projected.
+  if (!r.changes.empty() && o.place_surface_nodes) {
+    geom::SurfacePlaceReport pr;
+    Vec<Hex8> live(s.alloc());
+    for (HexId h : s.hex_nodes.ids())
+      if ((s.hex_flags[h] & kHexAlive) && !live.push_back(s.hex_nodes[h]))
+        return fail_restored(d.fail(Status::out_of_memory, "out of memory listing hexes"));
+    const Status st = geom::place_on_input_surface(s.node_xyz, s.quad_nodes, &live, input_nodes,
+                                                   input_xyz, input_quads,
+                                                   geom::SurfacePlaceOptions(), pr, d);
+    if (st != Status::ok) return fail_restored(st);
+    r.surface_nodes_restored = pr.restored;
+    r.surface_nodes_placed = pr.placed;
   }
   {
     const Status st = compact_stc(s, d);

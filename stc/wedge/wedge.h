@@ -394,6 +394,9 @@ struct ResolveOptions {
   // fails with `unsupported`, naming the wedges. Only wedges that meet each other inside (the
   // collapse of one running into the blade of the other) resolve without a surface change.
   bool preserve_surface = false;
+  // When the boundary changed: its input nodes go back to their input coordinates exactly and
+  // its new nodes onto the input surface (geom::place_on_input_surface), before compaction.
+  bool place_surface_nodes = true;
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
@@ -419,6 +422,9 @@ struct ResolutionReport {
   // (collapsed, or with a node merged into another) and boundary quads that are not input quads.
   uint32_t quads_removed = 0, quads_added = 0;
   int32_t hexes_delta = 0;
+  // Nodes of the changed boundary put back on the input surface (place_surface_nodes): input
+  // nodes the operations had moved, restored exactly; other boundary nodes, projected.
+  uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
 };
