@@ -18,17 +18,12 @@
 #include "stc/geom/mesh_check.h"
 #include "stc/geom/quality.h"
 #include "stc/wedge/wedge.h"
+#include "support/wedge_fixtures.h"
 
 using namespace stc;
+using namespace stc::wedgetest;
 
 namespace {
-
-#define REQUIRE_OK(expr)                                         \
-  do {                                                           \
-    const Status st_ = (expr);                                   \
-    if (st_ != Status::ok) FAIL_CHECK(std::string(d.message())); \
-    REQUIRE(st_ == Status::ok);                                  \
-  } while (0)
 
 struct Log {
   std::vector<std::string> errors;

@@ -11,8 +11,10 @@
 #include "stc/dual/stc.h"
 #include "stc/wedge/wedge.h"
 #include "support/box.h"
+#include "support/wedge_fixtures.h"
 
 using namespace stc;
+using namespace stc::wedgetest;
 
 namespace {
 
@@ -21,9 +23,7 @@ struct Log {
   std::vector<std::string> errors;
   static void on_step(void* u, const Stc& s, const WedgeStep& st) {
     Log* l = static_cast<Log*>(u);
-    Diag d;
-    const Status v = count_wedge_hexes(s) ? check_wedge_state(s, d) : check_stc(s, 0, d);
-    if (v != Status::ok) l->errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
+    wedgetest::validate_step(s, st, l->errors);
     l->steps.push_back(st);
     printf("  step %u %-22s hex %u (%s): hexes %u quads %u sheets %u (self %u) loops %u wedges %u "
            "degree-2 %u%s%s\n",
@@ -34,28 +34,11 @@ struct Log {
   }
 };
 
-#define REQUIRE_OK(expr)                                         \
-  do {                                                           \
-    const Status st_ = (expr);                                   \
-    if (st_ != Status::ok) FAIL_CHECK(std::string(d.message())); \
-    REQUIRE(st_ == Status::ok);                                  \
-  } while (0)
-
 WedgeOptions opts(Log& log) {
   WedgeOptions o;
   o.on_step = &Log::on_step;
   o.user = &log;
   return o;
-}
-
-NodeId box_node(uint32_t i, uint32_t j, uint32_t k) { return NodeId(i + 5 * (j + 5 * k)); }
-uint32_t box_hex(uint32_t i, uint32_t j, uint32_t k) { return i + 4 * (j + 4 * k); }
-
-void build_box(Stc& s) {
-  Mesh m;
-  REQUIRE(testmesh::make_box(m, 4, 4, 4));
-  Diag d;
-  REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
 }
 
 Vec3 centroid(const Stc& s, HexId h) {

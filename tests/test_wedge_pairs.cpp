@@ -12,17 +12,12 @@
 #include "stc/geom/mesh_check.h"
 #include "stc/wedge/wedge.h"
 #include "support/box.h"
+#include "support/wedge_fixtures.h"
 
 using namespace stc;
+using namespace stc::wedgetest;
 
 namespace {
-
-#define REQUIRE_OK(expr)                                          \
-  do {                                                            \
-    const Status st_ = (expr);                                    \
-    if (st_ != Status::ok) FAIL_CHECK(std::string(d.message()));  \
-    REQUIRE(st_ == Status::ok);                                   \
-  } while (0)
 
 // Every step: check_wedge_state (or check_stc once no wedge is left), from the test itself.
 struct Validator {
@@ -30,15 +25,11 @@ struct Validator {
   std::vector<std::string> errors;
   static void on_step(void* u, const Stc& s, const WedgeStep& st) {
     Validator* v = static_cast<Validator*>(u);
-    Diag d;
-    const Status r = count_wedge_hexes(s) ? check_wedge_state(s, d) : check_stc(s, 0, d);
-    if (r != Status::ok) v->errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
+    wedgetest::validate_step(s, st, v->errors);
     if (st.op == WedgeOp::collapse_wedge && st.second.hex.valid()) ++v->pair_steps;
     ++v->steps;
   }
 };
-
-uint32_t box_hex(uint32_t i, uint32_t j, uint32_t k) { return i + 4 * (j + 4 * k); }
 
 // The column (1,1,*) of a 4x4x4 box: the face between k = 0 and 1 collapsed along diagonal 0,
 // the face between k = 2 and 3 along diagonal 1. Hexes (1,1,1) and (1,1,2) are then wedges on
@@ -65,25 +56,6 @@ Wedge wedge_of(const Stc& s, HexId h) {
     if (w.hex == h) return w;
   FAIL("no wedge at hex " << h.idx() + 1);
   return Wedge{};
-}
-
-// The finished state: no wedge, the strict validator, and a valid hex mesh (the checks of
-// hexcheck.py: combinatorics, edge rings, vertex links, no two hexes sharing two faces).
-geom::MeshCheckReport check_resolved(const Stc& s) {
-  CHECK(count_wedge_hexes(s) == 0);
-  Mesh m;
-  Diag d;
-  REQUIRE_OK(check_stc(s, kCheckStrict, d));
-  REQUIRE_OK(stc_to_mesh(s, nullptr, m, d));
-  geom::MeshCheckReport r;
-  REQUIRE_OK(geom::check_hex_mesh(m, nullptr, r, d));
-  CHECK_MESSAGE(r.valid, r.message);
-  CHECK(r.degenerate_hexes == 0);
-  CHECK(r.bad_edges == 0);
-  CHECK(r.bad_vertex_links == 0);
-  CHECK(r.hex_pairs_sharing_2plus_faces == 0);
-  CHECK(r.euler == 1);  // a ball
-  return r;
 }
 
 }  // namespace

@@ -16,8 +16,10 @@
 #include "stc/geom/mesh_check.h"
 #include "stc/wedge/wedge.h"
 #include "support/box.h"
+#include "support/wedge_fixtures.h"
 
 using namespace stc;
+using namespace stc::wedgetest;
 
 namespace {
 
@@ -27,9 +29,7 @@ struct Log {
   bool print = false;
   static void on_step(void* u, const Stc& s, const WedgeStep& st) {
     Log* l = static_cast<Log*>(u);
-    Diag d;
-    const Status v = count_wedge_hexes(s) ? check_wedge_state(s, d) : check_stc(s, 0, d);
-    if (v != Status::ok) l->errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
+    wedgetest::validate_step(s, st, l->errors);
     ++l->steps;
     if (l->print)
       printf("    %-22s hex %u %s: hexes %u quads %u sheets %u loops %u wedges %u degree-2 %u%s%s\n",
@@ -40,22 +40,12 @@ struct Log {
   }
 };
 
-#define REQUIRE_OK(expr)                                         \
-  do {                                                           \
-    const Status st_ = (expr);                                   \
-    if (st_ != Status::ok) FAIL_CHECK(std::string(d.message())); \
-    REQUIRE(st_ == Status::ok);                                  \
-  } while (0)
-
 EditOptions edit_options(Log& log) {
   EditOptions o;
   o.wedge.on_step = &Log::on_step;
   o.wedge.user = &log;
   return o;
 }
-
-NodeId box_node(uint32_t i, uint32_t j, uint32_t k) { return NodeId(i + 5 * (j + 5 * k)); }
-uint32_t box_hex(uint32_t i, uint32_t j, uint32_t k) { return i + 4 * (j + 4 * k); }
 
 std::string out_dir() {
   const std::string dir = std::string(STC_BINARY_DIR) + "/wedge-out";

@@ -17,8 +17,10 @@
 #include "stc/stc.h"
 #include "stc/wedge/wedge.h"
 #include "support/box.h"
+#include "support/wedge_fixtures.h"
 
 using namespace stc;
+using namespace stc::wedgetest;
 
 namespace {
 
@@ -28,28 +30,10 @@ struct Validator {
   std::vector<std::string> errors;
   static void on_step(void* u, const Stc& s, const WedgeStep& st) {
     Validator* v = static_cast<Validator*>(u);
-    Diag d;
-    const Status r = count_wedge_hexes(s) ? check_wedge_state(s, d) : check_stc(s, 0, d);
-    if (r != Status::ok) v->errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
+    wedgetest::validate_step(s, st, v->errors);
     ++v->steps;
   }
 };
-
-#define REQUIRE_OK(expr)                                          \
-  do {                                                            \
-    const Status st_ = (expr);                                    \
-    if (st_ != Status::ok) FAIL_CHECK(std::string(d.message()));  \
-    REQUIRE(st_ == Status::ok);                                   \
-  } while (0)
-
-uint32_t box_hex(uint32_t i, uint32_t j, uint32_t k) { return i + 4 * (j + 4 * k); }
-
-void build_box(Stc& s) {
-  Mesh m;
-  REQUIRE(testmesh::make_box(m, 4, 4, 4));
-  Diag d;
-  REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
-}
 
 // Two wedges from collapsing the interior face between hexes (1,1,1) and (1,1,2).
 void two_wedges(Stc& s) {
@@ -69,18 +53,6 @@ void one_wedge(Stc& s) {
   WedgeStep st;
   REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
   REQUIRE(count_wedge_hexes(s) == 1);
-}
-
-// The end state of a resolution: no wedge, the strict validator, and a valid hex mesh.
-void check_resolved(const Stc& s) {
-  CHECK(count_wedge_hexes(s) == 0);
-  Mesh m;
-  Diag d;
-  REQUIRE_OK(check_stc(s, kCheckStrict, d));
-  REQUIRE_OK(stc_to_mesh(s, nullptr, m, d));
-  geom::MeshCheckReport r;
-  REQUIRE_OK(geom::check_hex_mesh(m, nullptr, r, d));
-  CHECK_MESSAGE(r.valid, r.message);
 }
 
 ResolutionReport run(Stc& s, ResolveStrategy strategy, Validator& v, Status want = Status::ok) {

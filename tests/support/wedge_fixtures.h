@@ -1,0 +1,67 @@
+// Shared pieces of the wedge tests (tests/test_wedge_*.cpp): REQUIRE_OK, the 4x4x4 box STC and
+// its hex and node numbering, the per-step validation, and the checks of a resolved state.
+// Header-only: only tests/test_*.cpp are compiled. Tests may use the standard library.
+#pragma once
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "stc/check/check.h"
+#include "stc/dual/stc.h"
+#include "stc/geom/mesh_check.h"
+#include "stc/wedge/wedge.h"
+#include "box.h"
+
+// REQUIRE that a Status is ok, printing the Diag `d` in scope when it is not.
+#define REQUIRE_OK(expr)                                         \
+  do {                                                           \
+    const ::stc::Status st_ = (expr);                            \
+    if (st_ != ::stc::Status::ok) FAIL_CHECK(std::string(d.message())); \
+    REQUIRE(st_ == ::stc::Status::ok);                           \
+  } while (0)
+
+namespace stc {
+namespace wedgetest {
+
+// Hex (i,j,k) and node (i,j,k) of the 4x4x4 box of build_box.
+inline uint32_t box_hex(uint32_t i, uint32_t j, uint32_t k) { return i + 4 * (j + 4 * k); }
+inline NodeId box_node(uint32_t i, uint32_t j, uint32_t k) { return NodeId(i + 5 * (j + 5 * k)); }
+
+inline void build_box(Stc& s) {
+  Mesh m;
+  REQUIRE(testmesh::make_box(m, 4, 4, 4));
+  Diag d;
+  REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
+}
+
+// The validator of one step, from the test itself: check_wedge_state while wedges are left,
+// check_stc once none is. A failure is appended to errors, named by the step's operation.
+inline void validate_step(const Stc& s, const WedgeStep& st, std::vector<std::string>& errors) {
+  Diag d;
+  const Status v = count_wedge_hexes(s) ? check_wedge_state(s, d) : check_stc(s, 0, d);
+  if (v != Status::ok) errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
+}
+
+// The finished state: no wedge, the strict validator, and a valid hex mesh (the checks of
+// hexcheck.py: combinatorics, edge rings, vertex links, no two hexes sharing two faces) that is
+// a ball.
+inline geom::MeshCheckReport check_resolved(const Stc& s) {
+  CHECK(count_wedge_hexes(s) == 0);
+  Mesh m;
+  Diag d;
+  REQUIRE_OK(check_stc(s, kCheckStrict, d));
+  REQUIRE_OK(stc_to_mesh(s, nullptr, m, d));
+  geom::MeshCheckReport r;
+  REQUIRE_OK(geom::check_hex_mesh(m, nullptr, r, d));
+  CHECK_MESSAGE(r.valid, r.message);
+  CHECK(r.degenerate_hexes == 0);
+  CHECK(r.bad_edges == 0);
+  CHECK(r.bad_vertex_links == 0);
+  CHECK(r.hex_pairs_sharing_2plus_faces == 0);
+  CHECK(r.euler == 1);
+  return r;
+}
+
+}  // namespace wedgetest
+}  // namespace stc
