@@ -1026,6 +1026,14 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   wo.max_seconds = o.max_seconds;
   wo.allow_wedges = o.allow_wedges != 0;
   wo.validate_each_step = o.validate_each_step != 0;
+  stc::ResolveOptions ro;
+  ro.strategy = o.resolve == STC_RESOLVE_COLLAPSE ? stc::ResolveStrategy::collapse_only
+                : o.resolve == STC_RESOLVE_DRIVE  ? stc::ResolveStrategy::drive_only
+                                                  : stc::ResolveStrategy::drive_then_collapse;
+  ro.preserve_surface = o.preserve_surface != 0;
+  ro.wedge.validate = true;  // every step is checked and undone when invalid
+  // The weave looks for closings whose wedges resolve with these options.
+  if (o.resolve != STC_RESOLVE_NONE) wo.resolve = &ro;
 
   stc::Stc* woven = make<stc::Stc>(ctx->alloc);
   stc::Mesh* m = make<stc::Mesh>(ctx->alloc);
@@ -1043,12 +1051,6 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
                           "STC_RESOLVE_NONE: a mesh with wedges is not a hex mesh",
                           wr.wedges);
     } else {
-      stc::ResolveOptions ro;
-      ro.strategy = o.resolve == STC_RESOLVE_COLLAPSE ? stc::ResolveStrategy::collapse_only
-                    : o.resolve == STC_RESOLVE_DRIVE  ? stc::ResolveStrategy::drive_only
-                                                      : stc::ResolveStrategy::drive_then_collapse;
-      ro.preserve_surface = o.preserve_surface != 0;
-      ro.wedge.validate = true;  // every step is checked and undone when invalid
       st = stc::resolve_wedges(*woven, ro, rr, ctx->diag);
       if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }

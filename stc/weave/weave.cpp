@@ -1,7 +1,8 @@
 // The weave driver: surface checks, one front per volume, the choice of operation (a bucket
 // queue of front vertices keyed by the score of their best ideal operation, a scan for the best
 // non-ideal one when none is ideal, and a bounded look-ahead search on copies of a small stuck
-// front), then node resolution, the dual and the validator.
+// front), closings with wedges tested by resolving them on a copy, then node resolution, the
+// dual and the validator.
 #include "stc/weave/weave.h"
 
 #include <algorithm>
@@ -220,11 +221,25 @@ struct SearchNode {
   float key;
 };
 
+// Rates a closing the search found (the operations from the search's root that empty the
+// front): *rank 0 is taken at once, higher ranks are kept while the search goes on for a lower
+// one; *stop ends the search with the best closing so far.
+struct ClosingJudge {
+  Status (*rate)(void* user, const Vec<Op>& path, int* rank, bool* stop) = nullptr;
+  void* user = nullptr;
+  int accept_rank = 0;  // a closing of at most this rank ends the search
+  // After the first closing the search goes on for at most `more_factor` times the states it
+  // took to find it, plus `more_states` (and within its budget): the closings it meets later
+  // are mostly the same volumes again.
+  uint32_t more_factor = 1;
+  uint32_t more_states = 0;
+};
+
 class FrontSearch {
  public:
   explicit FrontSearch(Alloc& a)
       : alloc_(a), nodes_(a), heap_(a), table_(a), root_(a), cur_(a), child_(a), cs_(a), ops_(a),
-        path_(a) {}
+        path_(a), cand_(a) {}
 
   struct Limits {
     uint32_t budget = 0;      // states expanded at most
@@ -239,6 +254,10 @@ class FrontSearch {
   };
   bool timed_out = false;
   uint32_t best_partial = kNone;  // run_lazy: state of the smallest front taken, or kNone
+  // Without a judge the first closing found is the result; with one, every closing is rated
+  // and the best (the first among equals) is the result.
+  ClosingJudge judge;
+  int best_rank = -1;  // rank of the closing in `out` after run (-1: none, or no judge)
 
   // The operations leading to the best partial state (false when there is none).
   Status partial_path(Vec<Op>& out, bool* have, Diag& d) {
@@ -256,7 +275,7 @@ class FrontSearch {
   // empty, the budget spent or the deadline passed (then timed_out is set).
   template <class Later>
   bool take(const Limits& lim, const Later& later, size_t expanded, uint32_t* s) {
-    if (heap_.empty() || expanded >= lim.budget) return false;
+    if (heap_.empty() || expanded >= lim.budget || expanded >= stop_at_) return false;
     if ((expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
       timed_out = true;
       return false;
@@ -314,13 +333,10 @@ class FrontSearch {
         else if (op.kind == OpKind::wedge_glue || op.kind == OpKind::collapse) hexes = lim.wedge_cost;
         else if (op.kind == OpKind::layer) hexes = float(fq);
         if (after == 0) {
-          out.clear();
-          STC_TRY(path_to(s));
-          for (size_t k = path_.size(); k-- > 0;)
-            if (!out.push_back(path_[k])) return oom(d);
-          if (!out.push_back(op)) return oom(d);
-          *found = true;
-          return Status::ok;
+          bool stop = false;
+          STC_TRY(closing(s, op, out, found, &stop, d));
+          if (stop) return Status::ok;
+          continue;
         }
         const float cost = nodes_[s].cost + hexes;
         const uint32_t id = static_cast<uint32_t>(nodes_.size());
@@ -337,6 +353,9 @@ class FrontSearch {
              Diag& d) {
     *found = false;
     *expanded = 0;
+    expanded_ = expanded;
+    stop_at_ = ~uint64_t(0);
+    best_rank = -1;
     nodes_.clear();
     heap_.clear();
     STC_TRY(root_.copy_from(root, d));
@@ -382,14 +401,10 @@ class FrontSearch {
         const float cost = nodes_[s].cost + float(child_.stats().hexes - h0) +
                            lim.wedge_cost * float(child_.wedges().size() - w0);
         if (child_.num_front_quads() == 0) {
-          // Closed: the path to s, then op.
-          out.clear();
-          STC_TRY(path_to(s));
-          for (size_t k = path_.size(); k-- > 0;)
-            if (!out.push_back(path_[k])) return oom(d);
-          if (!out.push_back(op)) return oom(d);
-          *found = true;
-          return Status::ok;
+          bool stop = false;
+          STC_TRY(closing(s, op, out, found, &stop, d));
+          if (stop) return Status::ok;
+          continue;
         }
         if (!insert(child_.canonical_hash(cs_))) continue;  // seen (or table full)
         const uint32_t id = static_cast<uint32_t>(nodes_.size());
@@ -405,6 +420,32 @@ class FrontSearch {
 
  private:
   static Status oom(Diag& d) { return d.fail(Status::out_of_memory, "out of memory in the weave search"); }
+
+  // A closing: the path to state s, then op. Kept in `out` when it is the first or rates
+  // better than the one kept; *stop when the search should end.
+  Status closing(uint32_t s, Op op, Vec<Op>& out, bool* found, bool* stop, Diag& d) {
+    STC_TRY(path_to(s) == Status::ok ? Status::ok : oom(d));
+    cand_.clear();
+    for (size_t k = path_.size(); k-- > 0;)
+      if (!cand_.push_back(path_[k])) return oom(d);
+    if (!cand_.push_back(op)) return oom(d);
+    int rank = 0;
+    *stop = true;
+    if (judge.rate) STC_TRY(judge.rate(judge.user, cand_, &rank, stop));
+    if (getenv("STC_WEAVE_TRACE") && judge.rate)
+      fprintf(stderr, "closing after %zu states: rank %d\n", *expanded_, rank);
+    if (!*found) {
+      const uint64_t more = uint64_t(judge.more_factor) * *expanded_ + judge.more_states;
+      if (*expanded_ + more < stop_at_) stop_at_ = *expanded_ + more;
+    }
+    if (!*found || rank < best_rank) {
+      if (!out.copy_from(cand_)) return oom(d);
+      best_rank = rank;
+      *found = true;
+    }
+    if (best_rank <= judge.accept_rank) *stop = true;
+    return Status::ok;
+  }
 
   // Open addressing set of state hashes (0 is the empty slot); false when present or full.
   bool insert(uint64_t h) {
@@ -471,7 +512,9 @@ class FrontSearch {
   size_t used_ = 0;
   Front root_, cur_, child_;
   CanonScratch cs_;
-  Vec<Op> ops_, path_;
+  Vec<Op> ops_, path_, cand_;
+  const size_t* expanded_ = nullptr;
+  uint64_t stop_at_ = ~uint64_t(0);  // expanded states at which the search ends
 };
 
 double elapsed(std::chrono::steady_clock::time_point t0) {
@@ -483,7 +526,10 @@ class Weaver {
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
-        search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_) {}
+        search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_), trial_front_(alloc_),
+        trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
+        rated_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
+        saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
 
   Status run();
 
@@ -496,6 +542,16 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   Status search_close(bool wedges, bool* found, bool lazy = false);
+  // Closings whose wedges resolve (WeaveOptions::resolve).
+  static Status rate_cb(void* user, const Vec<Op>& path, int* rank, bool* stop) {
+    return static_cast<Weaver*>(user)->rate_closing(path, rank, stop);
+  }
+  Status rate_closing(const Vec<Op>& path, int* rank, bool* stop);
+  Status test_volume(const Vec<Op>* path, int* rank);
+  Status extract_volume(const Front& f, const Stc& src);
+  Status save_volume(uint32_t c, uint32_t h0);
+  Status restore_volume(uint32_t c, uint32_t h0);
+  Status drop_volume(uint32_t c, size_t h0);
   Status finish();
   Status time_limit() {
     return d_.fail(Status::limit_exceeded,
@@ -526,6 +582,25 @@ class Weaver {
   Vec<double> est_;      // estimated hexes of each volume
   Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
   uint32_t stamp_now_ = 0;
+  // Testing closings (WeaveOptions::resolve): the volume being woven, the closings it may still
+  // test, and the rank of the closing the last search applied (-1: not rated).
+  uint32_t cur_comp_ = 0;
+  uint32_t trials_left_ = 0;
+  int closed_rank_ = -1;
+  bool closed_by_start_ = false;  // the search from the surface closed the volume
+  uint64_t state_cap_ = ~uint64_t(0);  // search states (rep_.search_states) the way may reach
+  Front trial_front_;       // front_ with a closing replayed
+  Stc trial_raw_;           // out_ with the closing's hexes
+  Stc trial_;               // the closed volume alone, numbered as finish() numbers it
+  Vec<uint32_t> trial_map_, trial_qmap_;
+  Vec<uint64_t> rated_;     // (volume hash, rank) of the closings of this volume tested
+  // The best closing of the volume among the ways tried so far, while a later way may do better.
+  Front saved_front_;
+  Vec<Hex8> saved_hexes_;
+  Vec<uint8_t> saved_flags_;
+  Vec<BlockId> saved_blocks_;
+  Vec<Link> saved_links_;
+  Vec<HalfFaceId> saved_quad_links_;
 };
 
 Status Weaver::progress(bool force) {
@@ -623,14 +698,27 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
   // the greedy left, and the pass with wedges usually closes it within a few hundred states.
   lim.budget = wedges ? opt_.search_states : opt_.search_states / 10;
+  if (rep_.search_states >= state_cap_)
+    lim.budget = 0;
+  else if (state_cap_ - rep_.search_states < lim.budget)
+    lim.budget = uint32_t(state_cap_ - rep_.search_states);
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
   lim.lazy = lazy;
   size_t expanded = 0;
   lim.deadline = deadline_;
+  search_.judge = ClosingJudge{};
+  if (opt_.resolve) {
+    search_.judge.rate = rate_cb;
+    search_.judge.user = this;
+    search_.judge.accept_rank = 1;
+    search_.judge.more_states = lim.budget / 10;
+  }
   const auto t_search = std::chrono::steady_clock::now();
   STC_TRY(search_.run(front_, lim, plan_, found, &expanded, d_));
-  if (search_.timed_out) return time_limit();
+  // A closing found before the deadline is kept (the first one is what the weave gives
+  // without testing closings).
+  if (search_.timed_out && !*found) return time_limit();
   rep_.searches++;
   rep_.search_states += expanded;
   if (getenv("STC_WEAVE_TRACE")) {
@@ -639,42 +727,308 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
     if (*found)
       for (const Op& o : plan_) fprintf(stderr, " %s", op_name(o.kind));
-    fprintf(stderr, "\n");
+    fprintf(stderr, " (rank %d)\n", search_.best_rank);
   }
   return Status::ok;
 }
 
-Status Weaver::weave_volume(uint32_t c) {
+Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
+  *stop = false;
+  *rank = 0;
+  bool wedges = !front_.wedges().empty();
+  for (const Op& o : path)
+    wedges = wedges || o.kind == OpKind::wedge_glue || o.kind == OpKind::collapse;
+  if (!wedges) return Status::ok;
+  if (trials_left_ == 0) {
+    *rank = 3;
+    *stop = true;
+    return Status::ok;
+  }
+  return test_volume(&path, rank);
+}
+
+// Rates the volume closed by front_ and out_ after `path` (null: front_ is closed already):
+// 0 without wedges, 1 when resolve_wedges succeeds leaving the surface as it is, 2 when it
+// succeeds changing it, 3 otherwise. A trial that fails is a rank; only running out of memory
+// is an error.
+Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
+  *rank = 3;
+  Diag d;
+  const Front* closed = &front_;
+  const Stc* src = &out_;
+  if (path && !path->empty()) {
+    if (!trial_raw_.hex_nodes.copy_from(out_.hex_nodes) ||
+        !trial_raw_.hex_flags.copy_from(out_.hex_flags) ||
+        !trial_raw_.hex_block.copy_from(out_.hex_block) || !trial_raw_.link.copy_from(out_.link) ||
+        !trial_raw_.quad_link.copy_from(out_.quad_link))
+      return d_.fail(Status::out_of_memory, "out of memory testing a closing");
+    if (trial_front_.copy_from(front_, d) != Status::ok)
+      return d_.fail(Status::out_of_memory, "out of memory testing a closing");
+    for (const Op& o : *path) {
+      const Status st = trial_front_.apply(o, &trial_raw_, d);
+      if (st == Status::out_of_memory) return d_.fail(st, "out of memory testing a closing");
+      if (st != Status::ok) return Status::ok;
+    }
+    trial_front_.touched().clear();
+    closed = &trial_front_;
+    src = &trial_raw_;
+  }
+  if (closed->num_front_quads() != 0) return Status::ok;
+  if (closed->wedges().empty()) {
+    *rank = 0;
+    return Status::ok;
+  }
+  STC_TRY(extract_volume(*closed, *src));
+  // Closings from one state by equivalent last operations give the same volume: it is rated
+  // once (the hash is of the hexes' sorted corners, independent of the hexes' order).
+  uint64_t key = 0;
+  for (HexId h : trial_.hex_nodes.ids()) {
+    uint32_t c[8];
+    for (int k = 0; k < 8; ++k) c[k] = trial_.hex_nodes[h].n[k].idx();
+    std::sort(c, c + 8);
+    uint64_t x = 0x9e3779b97f4a7c15ull;
+    for (uint32_t v : c) x = (x ^ v) * 0x100000001b3ull;
+    key += x ^ (x >> 29);
+  }
+  for (size_t k = 0; k < rated_.size(); k += 2)
+    if (rated_[k] == key) {
+      *rank = int(rated_[k + 1]);
+      return Status::ok;
+    }
+  --trials_left_;
+  rep_.closings_tested++;
+  const auto t_trial = std::chrono::steady_clock::now();
+  Status st = build_wedge_dual(trial_, d);
+  if (st == Status::ok) st = check_wedge_state(trial_, d);
+  ResolutionReport rr(alloc_);
+  if (st == Status::ok) {
+    ResolveOptions ro = *opt_.resolve;
+    ro.wedge.on_step = nullptr;  // the host observes the real resolution, not the trials
+    ro.wedge.user = nullptr;
+    st = resolve_wedges(trial_, ro, rr, d);
+  }
+  if (st == Status::out_of_memory)
+    return d_.fail(st, "out of memory testing a closing: %s", d.message());
+  if (getenv("STC_WEAVE_TRACE"))
+    fprintf(stderr, "closing of volume %u with %zu wedges (%.3f s): %s%s\n", cur_comp_ + 1,
+            closed->wedges().size(), elapsed(t_trial),
+            st == Status::ok ? "resolves" : "does not resolve: ",
+            st == Status::ok ? (rr.changes.empty() ? " (surface kept)" : " (surface changed)")
+                             : d.message());
+  if (st == Status::ok) {
+    rep_.closings_resolved++;
+    *rank = rr.changes.empty() ? 1 : 2;
+  }
+  if (!rated_.push_back(key) || !rated_.push_back(uint64_t(*rank)))
+    return d_.fail(Status::out_of_memory, "out of memory testing a closing");
+  return Status::ok;
+}
+
+// trial_ := the volume of front f (closed) with its hexes in src, as finish() would number it
+// were it the only volume: the volume's surface nodes in input order, then interior nodes in
+// order of first use; its surface quads in input order; its hexes from 0.
+Status Weaver::extract_volume(const Front& f, const Stc& src) {
+  const SurfaceComponent& comp = info_.comps[cur_comp_];
+  const uint32_t ns = static_cast<uint32_t>(m_.xyz.size());
+  const uint32_t nq = static_cast<uint32_t>(m_.quads.size());
+  const uint32_t h0 = f.first_hex();
+  const uint32_t nh = static_cast<uint32_t>(src.hex_nodes.size()) - h0;
+  const auto oom = [this] {
+    return d_.fail(Status::out_of_memory, "out of memory testing a closing");
+  };
+  if (!trial_map_.assign(f.num_nodes(), kNone) || !trial_qmap_.assign(nq, kNone)) return oom();
+  for (uint32_t k = 0; k < comp.count; ++k) {
+    const uint32_t q = info_.comp_quads[comp.first + k];
+    trial_qmap_[q] = 0;
+    for (int i = 0; i < 4; ++i) trial_map_[m_.quads[QuadId(q)].n[i].idx()] = 0;
+  }
+  Stc& t = trial_;
+  t.node_xyz.clear();
+  t.hex_nodes.clear();
+  t.hex_flags.clear();
+  t.hex_block.clear();
+  t.link.clear();
+  t.quad_nodes.clear();
+  t.quad_link.clear();
+  t.dual_valid = false;
+  uint32_t next = 0;
+  for (uint32_t v = 0; v < ns; ++v)
+    if (trial_map_[v] == 0) {
+      trial_map_[v] = next++;
+      if (!t.node_xyz.push_back(m_.xyz[NodeId(v)])) return oom();
+    }
+  const auto root = [&](uint32_t x) {
+    while (x >= ns && f.nodes()[NodeId(x)].parent != x) x = f.nodes()[NodeId(x)].parent;
+    return x;
+  };
+  uint32_t nql = 0;
+  for (uint32_t q = 0; q < nq; ++q) {
+    if (trial_qmap_[q] == kNone) continue;
+    trial_qmap_[q] = nql++;
+    Quad4 lq = m_.quads[QuadId(q)];
+    for (NodeId& n : lq.n) n = NodeId(trial_map_[n.idx()]);
+    const HalfFaceId hf = src.quad_link[QuadId(q)];
+    if (!t.quad_nodes.push_back(lq) ||
+        !t.quad_link.push_back(hf.valid() ? HalfFaceId(hf.idx() - 6 * h0) : HalfFaceId()))
+      return oom();
+  }
+  for (uint32_t h = h0; h < h0 + nh; ++h) {
+    Hex8 hx = src.hex_nodes[HexId(h)];
+    for (NodeId& n : hx.n) {
+      const uint32_t r = root(n.idx());
+      if (trial_map_[r] == kNone) {
+        trial_map_[r] = next++;
+        if (!t.node_xyz.push_back(f.positions()[NodeId(r)])) return oom();
+      }
+      n = NodeId(trial_map_[r]);
+    }
+    if (!t.hex_nodes.push_back(hx) || !t.hex_flags.push_back(src.hex_flags[HexId(h)]) ||
+        !t.hex_block.push_back(src.hex_block[HexId(h)]))
+      return oom();
+    for (uint32_t k = 0; k < 6; ++k) {
+      const Link l = src.link[HalfFaceId(6 * h + k)];
+      Link m = l;
+      if (l.is_quad()) m = Link::to(QuadId(trial_qmap_[l.quad().idx()]));
+      else if (!l.is_open()) m = Link::to(HalfFaceId(l.half_face().idx() - 6 * h0));
+      if (!t.link.push_back(m)) return oom();
+    }
+  }
+  return Status::ok;
+}
+
+// Keeps the volume just closed (front_ and its hexes from h0 in out_) aside while another way
+// is tried; restore_volume puts it back in place of that way's.
+Status Weaver::save_volume(uint32_t c, uint32_t h0) {
   const SurfaceComponent& comp = info_.comps[c];
+  const size_t nh = out_.hex_nodes.size() - h0;
+  STC_TRY(saved_front_.copy_from(front_, d_));
+  saved_hexes_.clear();
+  saved_flags_.clear();
+  saved_blocks_.clear();
+  saved_links_.clear();
+  saved_quad_links_.clear();
+  if (!saved_hexes_.append(&out_.hex_nodes[HexId(h0)], nh) ||
+      !saved_flags_.append(&out_.hex_flags[HexId(h0)], nh) ||
+      !saved_blocks_.append(&out_.hex_block[HexId(h0)], nh) ||
+      !saved_links_.append(&out_.link[HalfFaceId(6 * h0)], 6 * nh))
+    return d_.fail(Status::out_of_memory, "out of memory");
+  for (uint32_t k = 0; k < comp.count; ++k)
+    if (!saved_quad_links_.push_back(out_.quad_link[QuadId(info_.comp_quads[comp.first + k])]))
+      return d_.fail(Status::out_of_memory, "out of memory");
+  return Status::ok;
+}
+
+Status Weaver::restore_volume(uint32_t c, uint32_t h0) {
+  const SurfaceComponent& comp = info_.comps[c];
+  STC_TRY(drop_volume(c, h0));
+  STC_TRY(front_.copy_from(saved_front_, d_));
+  const size_t nh = saved_hexes_.size();
+  if (!out_.hex_nodes.resize(h0 + nh) || !out_.hex_flags.resize(h0 + nh) ||
+      !out_.hex_block.resize(h0 + nh) || !out_.link.resize(6 * (h0 + nh)))
+    return d_.fail(Status::out_of_memory, "out of memory");
+  for (size_t k = 0; k < nh; ++k) {
+    out_.hex_nodes[HexId(uint32_t(h0 + k))] = saved_hexes_[k];
+    out_.hex_flags[HexId(uint32_t(h0 + k))] = saved_flags_[k];
+    out_.hex_block[HexId(uint32_t(h0 + k))] = saved_blocks_[k];
+  }
+  for (size_t k = 0; k < 6 * nh; ++k) out_.link[HalfFaceId(uint32_t(6 * h0 + k))] = saved_links_[k];
+  for (uint32_t k = 0; k < comp.count; ++k)
+    out_.quad_link[QuadId(info_.comp_quads[comp.first + k])] = saved_quad_links_[k];
+  return Status::ok;
+}
+
+// Drops the volume's hexes (the last ones, from h0) and its surface quads' links.
+Status Weaver::drop_volume(uint32_t c, size_t h0) {
+  const SurfaceComponent& comp = info_.comps[c];
+  if (!out_.hex_nodes.resize(h0) || !out_.hex_flags.resize(h0) || !out_.hex_block.resize(h0) ||
+      !out_.link.resize(h0 * 6))
+    return d_.fail(Status::out_of_memory, "out of memory");
+  for (uint32_t k = 0; k < comp.count; ++k)
+    out_.quad_link[QuadId(info_.comp_quads[comp.first + k])] = HalfFaceId();
+  return Status::ok;
+}
+
+Status Weaver::weave_volume(uint32_t c) {
   const uint32_t first_new = static_cast<uint32_t>(parent_.size());
-  const size_t h0 = out_.hex_nodes.size();
+  const uint32_t h0 = static_cast<uint32_t>(out_.hex_nodes.size());
   const uint64_t s0 = steps_;
+  const SurfaceComponent& comp = info_.comps[c];
+  cur_comp_ = c;
+  trials_left_ = opt_.resolve ? opt_.resolve_trials : 0;
+  rated_.clear();
   // Each way of weaving gets a bound on operations (a few per estimated hex and surface quad):
   // past it, or stuck, the volume's hexes are dropped and the next way starts from the surface.
   // The bound counts operations, not time: the result does not depend on the machine.
   const uint64_t bound = uint64_t(2.0 * (est_[c] + comp.count)) + 4096;
+  // With closings tested, a way whose wedges do not resolve is kept aside while the next ways
+  // are tried, and the best (the first among equals) is kept. Wedges that resolve changing the
+  // surface end the ways: a way costs a whole weave of the volume, and the searches within a
+  // way already look for a closing that keeps the surface.
+  // A later way may spend as many search states as the way kept aside did.
+  int kept = -1;
+  int rank = 0;
+  uint64_t kept_states = 0;
+  state_cap_ = ~uint64_t(0);
   for (int t = 0;; ++t) {
     const bool last = t + 1 == kNumTunings;
-    const Status st = grow_volume(c, kTunings[t], last ? ~uint64_t(0) : steps_ + bound);
-    if (st == Status::ok) break;
-    if (last || st != Status::weave_failed) return st;
-    if (getenv("STC_WEAVE_TRACE"))
-      fprintf(stderr, "volume %u, way %d failed after %llu operations: %s\n", c + 1, t,
-              (unsigned long long)(steps_ - s0), d_.message());
-    d_.clear();
-    // Drop this volume's hexes (they are the last ones) and its links.
-    if (!out_.hex_nodes.resize(h0) || !out_.hex_flags.resize(h0) || !out_.hex_block.resize(h0) ||
-        !out_.link.resize(h0 * 6))
-      return d_.fail(Status::out_of_memory, "out of memory");
-    for (uint32_t k = 0; k < comp.count; ++k)
-      out_.quad_link[QuadId(info_.comp_quads[comp.first + k])] = HalfFaceId();
+    const uint64_t states0 = rep_.search_states;
+    if (kept >= 0) state_cap_ = states0 + kept_states;
+    const Status st = grow_volume(c, kTunings[t], last && kept < 0 ? ~uint64_t(0) : steps_ + bound);
+    if (st == Status::ok) {
+      rank = 0;
+      if (!front_.wedges().empty()) {
+        rank = 3;
+        if (closed_rank_ >= 0) {
+          rank = closed_rank_;
+        } else if (opt_.resolve && trials_left_ > 0) {
+          STC_TRY(test_volume(nullptr, &rank));
+        }
+      }
+      if (!opt_.resolve || rank <= 2) break;  // better than a closing kept aside (rank 3)
+      // Wedges that do not resolve. A volume the search from the surface closed is closed by
+      // the same search in every way (the ways differ in the greedy's choices only): the later
+      // ways would repeat it.
+      if (kept < 0 && (last || closed_by_start_)) break;
+      if (kept >= 0 && last) {
+        STC_TRY(restore_volume(c, h0));  // the first among equals
+        rank = kept;
+        break;
+      }
+      if (kept < 0) {
+        STC_TRY(save_volume(c, h0));
+        kept = rank;
+        kept_states = rep_.search_states - states0;
+      }
+      if (getenv("STC_WEAVE_TRACE"))
+        fprintf(stderr, "volume %u, way %d closed with rank %d: trying the next way\n", c + 1, t,
+                rank);
+    } else {
+      if (st != Status::weave_failed && st != Status::limit_exceeded) return st;
+      if (kept >= 0 && (last || st != Status::weave_failed)) {
+        // Past the ways that closed: the best closing found stands.
+        d_.clear();
+        STC_TRY(restore_volume(c, h0));
+        rank = kept;
+        break;
+      }
+      if (kept < 0 && (last || st != Status::weave_failed)) return st;
+      if (getenv("STC_WEAVE_TRACE"))
+        fprintf(stderr, "volume %u, way %d failed after %llu operations: %s\n", c + 1, t,
+                (unsigned long long)(steps_ - s0), d_.message());
+      d_.clear();
+    }
+    STC_TRY(drop_volume(c, h0));
   }
+  state_cap_ = ~uint64_t(0);
+  rep_.closing_kinds[rank]++;
   return keep_volume(c, first_new);
 }
 
 Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   const SurfaceComponent& comp = info_.comps[c];
   const uint32_t first_new = static_cast<uint32_t>(parent_.size());
+  closed_rank_ = -1;
+  closed_by_start_ = false;
   front_.set_interior_slack(tu.slack);
   queue_mode_ = EvalMode{};
   queue_mode_.w_irr = tu.w_irr;
@@ -693,6 +1047,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         if (getenv("STC_WEAVE_DUPS") && front_.debug_duplicate_face() >= 0)
           fprintf(stderr, "duplicate face after %s at dart %u\n", op_name(o.kind), o.dart);
       }
+    if (found && opt_.resolve && front_.num_front_quads() == 0) {
+      closed_rank_ = search_.best_rank;
+      closed_by_start_ = true;
+    }
     front_.touched().clear();
   }
   for (uint32_t k = 0; k < comp.count; ++k)
@@ -751,6 +1109,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         if (getenv("STC_WEAVE_TRACE") && partial)
           fprintf(stderr, "partial: %zu ops from front %zu\n", plan_.size(), front_.num_front_quads());
         for (const Op& o : plan_) STC_TRY(step(o));
+        if (found && opt_.resolve && front_.num_front_quads() == 0)
+          closed_rank_ = search_.best_rank;
         STC_TRY(refresh_touched());
         continue;
       }

@@ -12,6 +12,8 @@
 
 namespace stc {
 
+struct ResolveOptions;  // stc/wedge/wedge.h
+
 // Called every few thousand operations and at the end of each volume. Returning nonzero
 // cancels the weave (Status::cancelled); `out` is then left empty.
 typedef int (*WeaveProgressFn)(void* user, double fraction_done, size_t hexes_so_far);
@@ -37,6 +39,15 @@ struct WeaveOptions {
   // greedy's choices on a tiny irregular surface mostly make it harder); larger ones, boxes
   // among them, start greedy.
   uint32_t search_start_front = 24;
+  // When set, a closing of a volume that forms wedges is tested (on a copy) with resolve_wedges
+  // and these options, and the weave keeps looking for another closing while the wedges do not
+  // resolve: the search goes on within its state budget and the volume's later ways are tried.
+  // Preferred, in order: no wedge, wedges that resolve without changing the surface, wedges
+  // that resolve, and otherwise the first closing found (what the weave gives without this).
+  // Null: the first closing is kept. The pointee is read during the call only.
+  const ResolveOptions* resolve = nullptr;
+  // Closings tested per volume at most (the tests count operations, not time).
+  uint32_t resolve_trials = 64;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Run check_stc on the result before returning.
@@ -58,6 +69,11 @@ struct WeaveReport {
   size_t steps = 0;          // operations applied, including those replayed from searches
   size_t searches = 0;       // stuck fronts handed to the search
   size_t search_states = 0;  // states the searches visited
+  size_t closings_tested = 0;     // closings with wedges tested by resolve_wedges
+  size_t closings_resolved = 0;   // of those, closings whose wedges resolved
+  // Per volume, the kind of closing kept: 0 no wedge, 1 wedges resolving without a surface
+  // change, 2 wedges resolving with one, 3 wedges that did not resolve (or not tested).
+  size_t closing_kinds[4] = {};
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };

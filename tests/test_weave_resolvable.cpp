@@ -1,0 +1,150 @@
+// Weave closings whose wedges resolve (WeaveOptions::resolve): a plantri surface whose first
+// closing does not resolve now weaves into one that does, validated; the test is deterministic;
+// a surface with no resolvable closing in budget gets the first one, as without the option;
+// boxes are untouched.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <string>
+
+#include "stc/check/check.h"
+#include "stc/geom/mesh_check.h"
+#include "stc/io/surface_io.h"
+#include "stc/weave/weave.h"
+#include "stc/wedge/wedge.h"
+#include "tests/support/weave_surfaces.h"
+
+namespace {
+
+const std::string kPlantri = STC_SHARED_DIR "/surfaces/plantri/";
+
+bool read_surface(const std::string& name, stc::Mesh& m) {
+  stc::Diag d;
+  return stc::read_obj((kPlantri + name).c_str(), m, d) == stc::Status::ok;
+}
+
+// The default strategy, each step validated (as stc_weave runs it).
+stc::ResolveOptions host_resolve() {
+  stc::ResolveOptions ro;
+  ro.wedge.validate = true;
+  return ro;
+}
+
+bool same_hexes(const stc::Stc& a, const stc::Stc& b) {
+  if (a.hex_nodes.size() != b.hex_nodes.size() || a.node_xyz.size() != b.node_xyz.size())
+    return false;
+  for (stc::HexId h : a.hex_nodes.ids())
+    if (memcmp(&a.hex_nodes[h], &b.hex_nodes[h], sizeof(stc::Hex8)) != 0 ||
+        a.hex_flags[h] != b.hex_flags[h])
+      return false;
+  for (stc::NodeId v : a.node_xyz.ids())
+    if (memcmp(&a.node_xyz[v], &b.node_xyz[v], sizeof(stc::Vec3)) != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a plantri surface whose first closing does not resolve weaves into one that does") {
+  stc::Mesh m;
+  if (!read_surface("c3_F12_00008.obj", m)) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  const stc::ResolveOptions ro = host_resolve();
+  stc::Diag d;
+
+  // Without the option: the first closing (2 wedges), whose resolution fails.
+  stc::WeaveOptions plain;
+  stc::Stc s0;
+  stc::WeaveReport r0;
+  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+  CHECK(r0.wedges == 2);
+  CHECK(r0.closings_tested == 0);
+  stc::ResolutionReport rr0;
+  CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);
+  d.clear();
+
+  // With it: another closing with 2 wedges, which resolve (the surface changes).
+  stc::WeaveOptions opt;
+  opt.resolve = &ro;
+  stc::Stc s;
+  stc::WeaveReport r;
+  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  CHECK(r.wedges == 2);
+  CHECK(r.closings_tested > 1);
+  CHECK(r.closings_resolved >= 1);
+  CHECK(r.closing_kinds[2] == 1);
+  CHECK(r.closing_kinds[0] + r.closing_kinds[1] + r.closing_kinds[3] == 0);
+  CHECK_FALSE(same_hexes(s0, s));
+  stc::ResolutionReport rr;
+  REQUIRE_MESSAGE(stc::resolve_wedges(s, ro, rr, d) == stc::Status::ok, d.message());
+  CHECK(rr.wedges == 2);
+  CHECK(rr.collapsed + rr.driven + rr.met == 2);
+  CHECK_FALSE(rr.changes.empty());
+  CHECK(stc::count_live_hexes(s) == 4);
+  CHECK(stc::check_stc(s, stc::kCheckStrict, d) == stc::Status::ok);
+  stc::Mesh hm;
+  REQUIRE(stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok);
+  stc::geom::MeshCheckReport mc;
+  REQUIRE(stc::geom::check_hex_mesh(hm, nullptr, mc, d) == stc::Status::ok);
+  CHECK_MESSAGE(mc.valid, mc.message);
+
+  // Deterministic: the same closing again, bit for bit, with the same trials.
+  stc::Stc s2;
+  stc::WeaveReport r2;
+  REQUIRE(stc::weave(m, opt, s2, r2, d) == stc::Status::ok);
+  stc::Stc s3;
+  stc::WeaveReport r3;
+  REQUIRE(stc::weave(m, opt, s3, r3, d) == stc::Status::ok);
+  CHECK(same_hexes(s2, s3));
+  CHECK(r2.closings_tested == r3.closings_tested);
+  CHECK(r2.closings_tested == r.closings_tested);
+  CHECK(r2.steps == r3.steps);
+  CHECK(r2.search_states == r3.search_states);
+}
+
+TEST_CASE("with no resolvable closing in budget the weave keeps its first closing") {
+  stc::Mesh m;
+  if (!read_surface("c3_F08_00000.obj", m)) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  const stc::ResolveOptions ro = host_resolve();
+  stc::Diag d;
+  stc::WeaveOptions plain;
+  stc::Stc s0;
+  stc::WeaveReport r0;
+  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+  stc::WeaveOptions opt;
+  opt.resolve = &ro;
+  stc::Stc s;
+  stc::WeaveReport r;
+  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  CHECK(r.closings_tested > 1);
+  CHECK(r.closings_resolved == 0);
+  CHECK(r.closing_kinds[3] == 1);
+  CHECK(r.wedges == r0.wedges);
+  CHECK(same_hexes(s0, s));
+}
+
+TEST_CASE("testing closings leaves the weave of boxes as it is") {
+  const stc::ResolveOptions ro = host_resolve();
+  const int dims[][3] = {{1, 1, 1}, {2, 3, 4}, {5, 5, 5}};
+  for (const auto& n : dims) {
+    stc::Mesh m;
+    weave_test::make_box_surface(n[0], n[1], n[2], m);
+    stc::Diag d;
+    stc::WeaveOptions plain, opt;
+    opt.resolve = &ro;
+    stc::Stc s0, s;
+    stc::WeaveReport r0, r;
+    REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+    REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+    CHECK(r.hexes == size_t(n[0] * n[1] * n[2]));
+    CHECK(r.wedges == 0);
+    CHECK(r.closings_tested == 0);
+    CHECK(r.closing_kinds[0] == 1);
+    CHECK(r.steps == r0.steps);
+    CHECK(same_hexes(s0, s));
+  }
+}
