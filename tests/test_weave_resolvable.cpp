@@ -1,5 +1,5 @@
-// Weave closings whose wedges resolve (WeaveOptions::resolve): a plantri surface whose first
-// closing does not resolve now weaves into one that does, validated; the test is deterministic;
+// Weave closings whose wedges resolve (WeaveOptions::resolve): plantri surfaces whose first
+// closing does not resolve now weave into one that does, validated; the test is deterministic;
 // a surface with no resolvable closing in budget gets the first one, as without the option;
 // boxes are untouched.
 #include <doctest/doctest.h>
@@ -101,6 +101,42 @@ TEST_CASE("a plantri surface whose first closing does not resolve weaves into on
   CHECK(r2.closings_tested == r.closings_tested);
   CHECK(r2.steps == r3.steps);
   CHECK(r2.search_states == r3.search_states);
+}
+
+TEST_CASE("a surface whose closings at the usual wedge price do not resolve: searched again") {
+  // c3_F12_00001: every closing the first search tests fails (glue to itself); the search with
+  // wedges priced higher finds one with 4 wedges that resolve (the surface changes).
+  stc::Mesh m;
+  if (!read_surface("c3_F12_00001.obj", m)) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  const stc::ResolveOptions ro = host_resolve();
+  stc::Diag d;
+  stc::WeaveOptions plain;
+  stc::Stc s0;
+  stc::WeaveReport r0;
+  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+  stc::ResolutionReport rr0;
+  CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);
+  d.clear();
+  stc::WeaveOptions opt;
+  opt.resolve = &ro;
+  stc::Stc s;
+  stc::WeaveReport r;
+  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  CHECK(r.wedges == 4);
+  CHECK(r.closing_kinds[2] == 1);
+  CHECK(r.closings_tested > r.closings_resolved);
+  stc::ResolutionReport rr;
+  REQUIRE_MESSAGE(stc::resolve_wedges(s, ro, rr, d) == stc::Status::ok, d.message());
+  CHECK(rr.collapsed + rr.driven + rr.met == 4);
+  CHECK(stc::count_live_hexes(s) == 5);
+  stc::Mesh hm;
+  REQUIRE(stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok);
+  stc::geom::MeshCheckReport mc;
+  REQUIRE(stc::geom::check_hex_mesh(hm, nullptr, mc, d) == stc::Status::ok);
+  CHECK_MESSAGE(mc.valid, mc.message);
 }
 
 TEST_CASE("with no resolvable closing in budget the weave keeps its first closing") {

@@ -24,6 +24,9 @@ constexpr int kBuckets = 64;
 // front the search reached, and searched again from there.
 constexpr size_t kStepFront = 16;
 constexpr uint32_t kNone = 0xffffffffu;
+// Price of a wedge (in hexes) in the search that looks again for a closing whose wedges
+// resolve, after the first closings found (at the usual price, 4) did not.
+constexpr float kRetryWedgeCost = 12;
 
 // Rank of each kind among equally good operations: joins first (they shrink the front and
 // complete chords), then the placements that finish the most edges.
@@ -528,7 +531,7 @@ class Weaver {
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
         search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
-        rated_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
+        rated_(alloc_), first_plan_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
         saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
 
   Status run();
@@ -594,6 +597,7 @@ class Weaver {
   Stc trial_;               // the closed volume alone, numbered as finish() numbers it
   Vec<uint32_t> trial_map_, trial_qmap_;
   Vec<uint64_t> rated_;     // (volume hash, rank) of the closings of this volume tested
+  Vec<Op> first_plan_;      // search_close: the closing of the first search, while searching again
   // The best closing of the volume among the ways tried so far, while a later way may do better.
   Front saved_front_;
   Vec<Hex8> saved_hexes_;
@@ -721,6 +725,28 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   if (search_.timed_out && !*found) return time_limit();
   rep_.searches++;
   rep_.search_states += expanded;
+  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank == 3 && trials_left_ > 0 &&
+      !search_.timed_out) {
+    // Wedges that do not resolve: the search again with wedges priced higher, which reaches
+    // other closings (more hexes, fewer or other wedges) first; its closing is taken only when
+    // its wedges resolve. Only for the search from the surface of a small volume (not lazy):
+    // on the stuck fronts of large volumes a second search costs more than a weave.
+    if (!first_plan_.copy_from(plan_)) return d_.fail(Status::out_of_memory, "out of memory");
+    lim.wedge_cost = kRetryWedgeCost;
+    bool again = false;
+    size_t expanded2 = 0;
+    STC_TRY(search_.run(front_, lim, plan_, &again, &expanded2, d_));
+    rep_.searches++;
+    rep_.search_states += expanded2;
+    if (getenv("STC_WEAVE_TRACE"))
+      fprintf(stderr, "search again (wedge cost %g): %s after %zu states (rank %d)\n",
+              double(kRetryWedgeCost), again ? "found" : "not found", expanded2, search_.best_rank);
+    if (!again || search_.best_rank >= 3) {
+      plan_.swap(first_plan_);
+      search_.best_rank = 3;
+    }
+    if (search_.timed_out && !again) return time_limit();
+  }
   if (getenv("STC_WEAVE_TRACE")) {
     fprintf(stderr, "search (wedges %d, lazy %d) front %zu: %s after %zu states, %.2f s:", wedges,
             int(lim.lazy), front_.num_front_quads(), *found ? "found" : "not found", expanded,

@@ -41,7 +41,9 @@ struct WeaveOptions {
   uint32_t search_start_front = 24;
   // When set, a closing of a volume that forms wedges is tested (on a copy) with resolve_wedges
   // and these options, and the weave keeps looking for another closing while the wedges do not
-  // resolve: the search goes on within its state budget and the volume's later ways are tried.
+  // resolve: the search goes on within its state budget (at most as many states again as the
+  // first closing took, plus a tenth of the budget), the search from the surface of a small
+  // volume is run again with wedges priced higher, and the volume's later ways are tried.
   // Preferred, in order: no wedge, wedges that resolve without changing the surface, wedges
   // that resolve, and otherwise the first closing found (what the weave gives without this).
   // Null: the first closing is kept. The pointee is read during the call only.
