@@ -589,6 +589,7 @@ class Weaver {
   // test, and the rank of the closing the last search applied (-1: not rated).
   uint32_t cur_comp_ = 0;
   uint32_t trials_left_ = 0;
+  uint32_t trial_hexes_left_ = 0;
   int closed_rank_ = -1;
   bool closed_by_start_ = false;  // the search from the surface closed the volume
   uint64_t state_cap_ = ~uint64_t(0);  // search states (rep_.search_states) the way may reach
@@ -821,6 +822,12 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
       *rank = int(rated_[k + 1]);
       return Status::ok;
     }
+  // Past the volume's budget of trial hexes no closing is tested any more.
+  if (trial_.hex_nodes.size() > trial_hexes_left_) {
+    trials_left_ = 0;
+    return Status::ok;
+  }
+  trial_hexes_left_ -= static_cast<uint32_t>(trial_.hex_nodes.size());
   --trials_left_;
   rep_.closings_tested++;
   const auto t_trial = std::chrono::steady_clock::now();
@@ -981,6 +988,7 @@ Status Weaver::weave_volume(uint32_t c) {
   const SurfaceComponent& comp = info_.comps[c];
   cur_comp_ = c;
   trials_left_ = opt_.resolve ? opt_.resolve_trials : 0;
+  trial_hexes_left_ = opt_.resolve_trial_hexes;
   rated_.clear();
   // Each way of weaving gets a bound on operations (a few per estimated hex and surface quad):
   // past it, or stuck, the volume's hexes are dropped and the next way starts from the surface.
@@ -1011,6 +1019,7 @@ Status Weaver::weave_volume(uint32_t c) {
         }
       }
       if (!opt_.resolve || rank <= 2) break;  // better than a closing kept aside (rank 3)
+      if (kept < 0 && comp.count > opt_.resolve_ways_max_quads) break;
       // Wedges that do not resolve. A volume the search from the surface closed is closed by
       // the same search in every way (the ways differ in the greedy's choices only): the later
       // ways would repeat it.

@@ -48,8 +48,15 @@ struct WeaveOptions {
   // that resolve, and otherwise the first closing found (what the weave gives without this).
   // Null: the first closing is kept. The pointee is read during the call only.
   const ResolveOptions* resolve = nullptr;
-  // Closings tested per volume at most (the tests count operations, not time).
+  // Closings tested per volume at most, and the hexes of all of a volume's tested closings at
+  // most (a trial resolves a whole volume: on a few hundred hexes it costs about a tenth of a
+  // second, so a large volume gets few). Both count work, not time.
   uint32_t resolve_trials = 64;
+  uint32_t resolve_trial_hexes = 2048;
+  // The later ways (each a whole weave of the volume) are tried for wedges that do not resolve
+  // only on volumes of at most this many surface quads: on cube_coarse (144 quads) they made a
+  // failing weave 15 times slower and found nothing.
+  uint32_t resolve_ways_max_quads = 96;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Run check_stc on the result before returning.
