@@ -186,6 +186,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       nodes_[v].edges = id;
     }
   }
+  for (uint32_t k = 0; k < nq; ++k) set_dart_edges(k);
   live_quads_ = nq;
   first_hex_ = next_hex_ = first_hex;
   first_new_node_ = first_new_node;
@@ -225,7 +226,7 @@ FrontEdgeId Front::edge(NodeId u, NodeId v) const {
 }
 
 int Front::remaining(uint32_t dart) const {
-  const FrontEdgeId e = edge(dart_node(dart), dart_node(twin(dart)));
+  const FrontEdgeId e = dart_edge(dart);
   if (!e.valid()) return 4;
   return int(edges_[e].target) - int(edges_[e].hexes);
 }
@@ -256,6 +257,11 @@ uint32_t Front::component_size(uint32_t q0, uint32_t limit) const {
     }
   }
   return static_cast<uint32_t>(queue.size() < limit ? queue.size() : limit);
+}
+
+void Front::set_dart_edges(uint32_t q) {
+  FrontQuad& f = quads_[FrontQuadId(q)];
+  for (int i = 0; i < 4; ++i) f.edge[i] = edge(f.n[i], f.n[(i + 1) & 3]).idx();
 }
 
 uint32_t Front::dart_of(uint32_t q, NodeId v) const {
@@ -309,10 +315,30 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
   int held[12];
   for (int e = 0; e < 12; ++e)
     held[e] = (hp.cover[hex::kEdgeFaces[e][0]] >= 0) + (hp.cover[hex::kEdgeFaces[e][1]] >= 0);
+  // The record of an edge on a covered face is its quad's cached one (the quad's corners are
+  // the face's corners): no edge list walk for the edges that stay or leave the front.
+  uint32_t rec[12];
+  for (int e = 0; e < 12; ++e) rec[e] = kNone;
+  for (int f = 0; f < 6; ++f) {
+    if (hp.cover[f] < 0) continue;
+    const FrontQuad& q = quads_[FrontQuadId(uint32_t(hp.cover[f]))];
+    for (int k = 0; k < 4; ++k) {
+      const int e = hex::kFaceEdges[f][k];
+      if (rec[e] != kNone) continue;
+      const NodeId a = hp.c[ec(e, 0)], b = hp.c[ec(e, 1)];
+      for (int j = 0; j < 4; ++j) {
+        const NodeId u = q.n[j], v = q.n[(j + 1) & 3];
+        if ((u == a && v == b) || (u == b && v == a)) {
+          rec[e] = q.edge[j];
+          break;
+        }
+      }
+    }
+  }
   for (int e = 0; e < 12; ++e) {
     const int a = ec(e, 0), b = ec(e, 1);
     if (hp.fresh[a] || hp.fresh[b]) continue;
-    const FrontEdgeId r = edge(hp.c[a], hp.c[b]);
+    const FrontEdgeId r = rec[e] != kNone ? FrontEdgeId(rec[e]) : edge(hp.c[a], hp.c[b]);
     if (held[e] == 0) {
       if (r.valid()) {
         fx.refusal = Refusal::edge_exists;
@@ -574,9 +600,7 @@ Refusal Front::check_merges(const NodeId* from, const NodeId* into, int n, const
         e = r.next[side];
       }
     }
-  const auto rec_of = [&](uint32_t dart) {
-    return edge(dart_node(dart), dart_node(qd(dart >> 2, (dart & 3) + 1))).idx();
-  };
+  const auto rec_of = [&](uint32_t dart) { return dart_edge(dart).idx(); };
   for (int a = 0; a < ni; ++a)
     for (int b = 0; b < a; ++b) {
       if (items[a].lo != items[b].lo || items[a].hi != items[b].hi) continue;
@@ -796,8 +820,8 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
   fx.refusal = Refusal::ok;
   for (int k = 0; k < fp.npairs; ++k) {
     const uint32_t a = fp.pd[k], b = fp.qd[k];
-    const FrontEdgeId ra = edge(dart_node(a), dart_node(qd(a >> 2, (a & 3) + 1)));
-    const FrontEdgeId rb = edge(dart_node(b), dart_node(qd(b >> 2, (b & 3) + 1)));
+    const FrontEdgeId ra = dart_edge(a);
+    const FrontEdgeId rb = dart_edge(b);
     if (!ra.valid() || !rb.valid()) {
       fx.refusal = Refusal::shape;
       return fx;
@@ -887,7 +911,7 @@ OpEffect Front::check(Op op) const {
         }
         // Every front edge leaves the front with one more hex: an interior one needs the
         // least interior degree then.
-        const FrontEdgeId e = edge(quads_[FrontQuadId(q)].n[i], quads_[FrontQuadId(q)].n[(i + 1) & 3]);
+        const FrontEdgeId e = dart_edge(qd(q, i));
         if (!e.valid()) {
           fx.refusal = Refusal::shape;
           return fx;
@@ -1225,6 +1249,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     }
   }
   for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hp.c[ec(e, 0)], hp.c[ec(e, 1)], d));
+  for (int a = 0; a < nm; ++a) set_dart_edges(made[a]);
   {
     Hex8 hx;
     for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];
@@ -1305,6 +1330,16 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
       return d.fail(Status::weave_failed, "internal: the fan of node %u does not close",
                     into.idx() + 1);
     nodes_[into].dart = d0;
+    // The darts out of and into the merged node may now have folded records.
+    dd = d0;
+    n = 0;
+    do {
+      FrontQuad& q = quads_[FrontQuadId(dd >> 2)];
+      const uint32_t i = dd & 3, p = (i + 3) & 3;
+      q.edge[i] = edge(q.n[i], q.n[(i + 1) & 3]).idx();
+      q.edge[p] = edge(q.n[p], q.n[i]).idx();
+      dd = rotate(dd);
+    } while (dd != d0 && ++n < kFanBound);
   }
   // A surface node keeps its input position; two interior nodes meet half way.
   if (!(nodes_[into].flags & kNodeSurface)) xyz_[into] = mul(add(xyz_[into], xyz_[from]), 0.5);
@@ -1520,6 +1555,7 @@ Status Front::layer(Stc* out, Diag& d) {
     FrontQuad& fq = quads_[FrontQuadId(q)];
     for (int i = 0; i < 4; ++i) fq.n[i] = NodeId(copy[fq.n[i].idx()]);
     fq.back = Link::to(half_face(HexId(hex_of_quad[q]), 5));
+    set_dart_edges(q);
   }
   for (uint32_t v = 0; v < copy.size(); ++v) {
     if (copy[v] == kNone) continue;
@@ -1716,6 +1752,10 @@ Status Front::validate(Diag& d) const {
       if (!edge(u, v).valid())
         return d.fail(Status::weave_failed, "front edge %u-%u has no record", u.idx() + 1,
                       v.idx() + 1);
+      if (f.edge[i] != edge(u, v).idx())
+        return d.fail(Status::weave_failed,
+                      "front quad %u edge %d (%u-%u): cached record %u, the edge lists say %u", q,
+                      i, u.idx() + 1, v.idx() + 1, f.edge[i], edge(u, v).idx());
       if (!node_has_corner(u, nodes_[u].dart))
         return d.fail(Status::weave_failed, "node %u on the front has no live dart", u.idx() + 1);
     }

@@ -22,6 +22,8 @@ constexpr uint32_t kNoDart = 0xffffffffu;
 struct FrontQuad {
   NodeId n[4];
   uint32_t twin[4];
+  uint32_t edge[4];  // edge record of dart i (n[i], n[i+1]), kept by every rewrite: the hot
+                     // checks read it instead of walking a node's edge list
   Link back;      // what the whisker starts from: a surface quad or the side of a hex
   uint8_t alive;
 };
@@ -180,6 +182,11 @@ class Front {
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
   // hexes, target of the edge of dart (from the record).
   int remaining(uint32_t dart) const;
+  // The edge record of a live dart (its quad's cached record; a lookup for a dead quad).
+  FrontEdgeId dart_edge(uint32_t dart) const {
+    const FrontQuad& f = quads_[FrontQuadId(dart >> 2)];
+    return f.alive ? FrontEdgeId(f.edge[dart & 3]) : edge(f.n[dart & 3], f.n[(dart + 1) & 3]);
+  }
   // The back of the whisker of a dart's quad.
   Link back(uint32_t dart) const { return quads_[FrontQuadId(dart >> 2)].back; }
   uint32_t first_hex() const { return first_hex_; }
@@ -279,6 +286,7 @@ class Front {
   bool faces_coincide(const NodeId* from, const NodeId* into, int n, uint32_t glued_a,
                       uint32_t glued_b) const;
   void fix_node_dart(NodeId v);
+  void set_dart_edges(uint32_t q);  // quad q's cached edge records, from the edge lists
   uint32_t dart_of(uint32_t q, NodeId v) const;  // dart of quad q starting at v, or kNoDart
 
   Alloc* alloc_;
