@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 
 #include "stc/core/hex_table.h"
 
@@ -277,86 +278,181 @@ bool Front::node_has_corner(NodeId v, uint32_t dart) const {
 
 // ---- plans ------------------------------------------------------------------------------------
 
-// Checks shared by every hex placement: distinct corners and covered quads, no two covered
-// faces of one hex, no new edge duplicating an existing one, and the degree of every edge the
-// hex finishes. Fills the scoring effect.
-void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
-  int k = 0;
-  for (int f = 0; f < 6; ++f) k += hp.cover[f] >= 0;
-  fx.front_change = static_cast<int16_t>(6 - 2 * k);
+namespace {
+
+// What effect_of_hex needs of a placement's pattern (which faces it covers, which corners are
+// new), derived once from the hex table: the corner pairs that may repeat a node, the covered
+// faces, the edges with old endpoints and how many covered faces hold each, and the uncovered
+// faces whose four edges are old.
+struct HexShape {
+  uint8_t cover_mask = 0, fresh_mask = 0;
+  uint8_t ncover = 0, npairs = 0, nedges = 0, nfaces = 0;
+  uint8_t cover[6];
+  uint8_t pair[28][2];
+  uint8_t edge[12], held[12];
+  uint8_t face[6];
+};
+
+void make_shape(uint8_t cover_mask, uint8_t fresh_mask, HexShape& s) {
+  s = HexShape{};
+  s.cover_mask = cover_mask;
+  s.fresh_mask = fresh_mask;
+  const auto covered = [&](int f) { return (cover_mask >> f) & 1; };
+  const auto fresh = [&](int c) { return (fresh_mask >> c) & 1; };
   for (int a = 0; a < 8; ++a)
     for (int b = 0; b < a; ++b)
-      if (!hp.fresh[a] && !hp.fresh[b] && hp.c[a] == hp.c[b]) {
-        fx.refusal = Refusal::repeated_node;
-        return;
+      if (!fresh(a) && !fresh(b)) {
+        s.pair[s.npairs][0] = uint8_t(a);
+        s.pair[s.npairs++][1] = uint8_t(b);
       }
-  uint32_t back_hex[6];
-  int nb = 0;
-  for (int f = 0; f < 6; ++f) {
-    if (hp.cover[f] < 0) continue;
-    for (int g = 0; g < f; ++g)
-      if (hp.cover[g] == hp.cover[f]) {
-        fx.refusal = Refusal::shape;
-        return;
-      }
-    const Link b = quads_[FrontQuadId(uint32_t(hp.cover[f]))].back;
-    if (b.is_half_face()) {
-      const uint32_t h = hex_of(b.half_face()).idx();
-      for (int i = 0; i < nb; ++i)
-        if (back_hex[i] == h) {
-          fx.refusal = Refusal::double_cross;
-          return;
-        }
-      back_hex[nb++] = h;
-    }
-  }
-  // How many covered faces hold each hex edge (from the table: an edge is on two faces): two
-  // means the edge leaves the front, one that it stays with one more hex, none that it is new.
+  for (int f = 0; f < 6; ++f)
+    if (covered(f)) s.cover[s.ncover++] = uint8_t(f);
   int held[12];
-  for (int e = 0; e < 12; ++e)
-    held[e] = (hp.cover[hex::kEdgeFaces[e][0]] >= 0) + (hp.cover[hex::kEdgeFaces[e][1]] >= 0);
+  for (int e = 0; e < 12; ++e) {
+    held[e] = covered(hex::kEdgeFaces[e][0]) + covered(hex::kEdgeFaces[e][1]);
+    if (fresh(ec(e, 0)) || fresh(ec(e, 1))) continue;
+    s.edge[s.nedges] = uint8_t(e);
+    s.held[s.nedges++] = uint8_t(held[e]);
+  }
+  for (int f = 0; f < 6; ++f) {
+    if (covered(f)) continue;
+    bool all_old = true;
+    for (int k = 0; k < 4; ++k) {
+      const int e = hex::kFaceEdges[f][k];
+      all_old &= held[e] > 0 && !fresh(ec(e, 0)) && !fresh(ec(e, 1));
+    }
+    if (all_old) s.face[s.nfaces++] = uint8_t(f);
+  }
+}
+
+// The patterns plan_hex makes, one per kind (cover mask by local face, fresh mask by corner).
+struct ShapeTable {
+  HexShape kind[kOpKinds];
+  ShapeTable() {
+    const auto bits = [](std::initializer_list<int> l) {
+      uint8_t m = 0;
+      for (int x : l) m = uint8_t(m | (1u << x));
+      return m;
+    };
+    make_shape(bits({0, 2, 4}), bits({6}), kind[int(OpKind::cross)]);
+    make_shape(bits({0, 4}), bits({5, 6}), kind[int(OpKind::blind)]);
+    make_shape(bits({0, 1, 4}), 0, kind[int(OpKind::strip)]);
+    make_shape(bits({0, 2, 3, 4}), 0, kind[int(OpKind::cap)]);
+    make_shape(bits({0, 1, 2, 3}), 0, kind[int(OpKind::ring)]);
+    make_shape(bits({0, 1, 2, 3, 4}), 0, kind[int(OpKind::close5)]);
+    make_shape(bits({4}), bits({4, 5, 6, 7}), kind[int(OpKind::pillow)]);
+  }
+};
+
+}  // namespace
+
+// Checks shared by every hex placement: distinct corners and covered quads, no two covered
+// faces of one hex, no new edge duplicating an existing one, and the degree of every edge the
+// hex finishes. Fills the scoring effect. With `exact` (1: no degree error or overshoot, 2: no
+// irregular edge either) the edges are scored first and the placement is given up (false) as
+// soon as it cannot be exact: whether an inexact placement is valid is not needed then, and
+// an exact one passes every check as in the plain order.
+bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const {
+  static const ShapeTable table;  // built once (thread-safe static initialisation)
+  uint8_t cover_mask = 0, fresh_mask = 0;
+  for (int f = 0; f < 6; ++f) cover_mask = uint8_t(cover_mask | (hp.cover[f] >= 0 ? 1u << f : 0u));
+  for (int c = 0; c < 8; ++c) fresh_mask = uint8_t(fresh_mask | (hp.fresh[c] ? 1u << c : 0u));
+  HexShape own;
+  const HexShape* sp = &table.kind[int(kind) < kOpKinds ? int(kind) : 0];
+  if (sp->cover_mask != cover_mask || sp->fresh_mask != fresh_mask) {
+    make_shape(cover_mask, fresh_mask, own);
+    sp = &own;
+  }
+  const HexShape& sh = *sp;
+  fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
+  const auto corners_and_covers = [&]() {
+    for (int p = 0; p < sh.npairs; ++p)
+      if (hp.c[sh.pair[p][0]] == hp.c[sh.pair[p][1]]) {
+        fx.refusal = Refusal::repeated_node;
+        return false;
+      }
+    uint32_t back_hex[6];
+    int nb = 0;
+    for (int k = 0; k < sh.ncover; ++k) {
+      const int f = sh.cover[k];
+      for (int g = 0; g < k; ++g)
+        if (hp.cover[sh.cover[g]] == hp.cover[f]) {
+          fx.refusal = Refusal::shape;
+          return false;
+        }
+      const Link b = quads_[FrontQuadId(uint32_t(hp.cover[f]))].back;
+      if (b.is_half_face()) {
+        const uint32_t h = hex_of(b.half_face()).idx();
+        for (int i = 0; i < nb; ++i)
+          if (back_hex[i] == h) {
+            fx.refusal = Refusal::double_cross;
+            return false;
+          }
+        back_hex[nb++] = h;
+      }
+    }
+    return true;
+  };
+  if (!exact && !corners_and_covers()) return true;
   // The record of an edge on a covered face is its quad's cached one (the quad's corners are
   // the face's corners): no edge list walk for the edges that stay or leave the front.
   uint32_t rec[12];
   for (int e = 0; e < 12; ++e) rec[e] = kNone;
-  for (int f = 0; f < 6; ++f) {
-    if (hp.cover[f] < 0) continue;
+  for (int k = 0; k < sh.ncover; ++k) {
+    const int f = sh.cover[k];
     const FrontQuad& q = quads_[FrontQuadId(uint32_t(hp.cover[f]))];
-    for (int k = 0; k < 4; ++k) {
-      const int e = hex::kFaceEdges[f][k];
-      if (rec[e] != kNone) continue;
-      const NodeId a = hp.c[ec(e, 0)], b = hp.c[ec(e, 1)];
-      for (int j = 0; j < 4; ++j) {
-        const NodeId u = q.n[j], v = q.n[(j + 1) & 3];
-        if ((u == a && v == b) || (u == b && v == a)) {
-          rec[e] = q.edge[j];
-          break;
+    const uint8_t* fc = hex::kFaceCorners[f];
+    // The quad runs through the face's corners from its corner j0, in the face's order (face
+    // edge i joins face corners i and i+1) or against it.
+    int j0 = 0;
+    while (j0 < 4 && q.n[j0] != hp.c[fc[0]]) ++j0;
+    bool fwd = j0 < 4, rev = j0 < 4;
+    for (int i = 1; i < 4 && (fwd || rev); ++i) {
+      fwd = fwd && q.n[(j0 + i) & 3] == hp.c[fc[i]];
+      rev = rev && q.n[(j0 - i) & 3] == hp.c[fc[i]];
+    }
+    if (fwd) {
+      for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + i) & 3];
+    } else if (rev) {
+      for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + 3 - i) & 3];
+    } else {
+      for (int i = 0; i < 4; ++i) {
+        const int e = hex::kFaceEdges[f][i];
+        const NodeId a = hp.c[ec(e, 0)], b = hp.c[ec(e, 1)];
+        for (int j = 0; j < 4; ++j) {
+          const NodeId u = q.n[j], v = q.n[(j + 1) & 3];
+          if ((u == a && v == b) || (u == b && v == a)) {
+            rec[e] = q.edge[j];
+            break;
+          }
         }
       }
     }
   }
-  for (int e = 0; e < 12; ++e) {
-    const int a = ec(e, 0), b = ec(e, 1);
-    if (hp.fresh[a] || hp.fresh[b]) continue;
-    const FrontEdgeId r = rec[e] != kNone ? FrontEdgeId(rec[e]) : edge(hp.c[a], hp.c[b]);
-    if (held[e] == 0) {
+  // held (from the shape): how many covered faces hold the edge; two means the edge leaves the
+  // front, one that it stays with one more hex, none that it is new.
+  for (int k = 0; k < sh.nedges; ++k) {
+    const int e = sh.edge[k], held = sh.held[k];
+    const FrontEdgeId r =
+        rec[e] != kNone ? FrontEdgeId(rec[e]) : edge(hp.c[ec(e, 0)], hp.c[ec(e, 1)]);
+    if (held == 0) {
       if (r.valid()) {
         fx.refusal = Refusal::edge_exists;
-        return;
+        return !exact;
       }
       continue;
     }
     if (!r.valid()) {  // a front edge always has a record
       fx.refusal = Refusal::shape;
-      return;
+      return !exact;
     }
     const FrontEdge& er = edges_[r];
     const int after = int(er.hexes) + 1;
-    if (held[e] == 2) {
+    if (held == 2) {
       const int need = (er.flags & kEdgeSurface) ? 1 : min_interior_degree_;
       if (after < need) {
         fx.refusal = Refusal::low_degree;
-        return;
+        return !exact;
       }
       ++fx.finished;
       if (!(er.flags & kEdgeSurface) && (after == 3 || after == 5))
@@ -368,36 +464,35 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
       if (over > 0) fx.overshoot = static_cast<int16_t>(fx.overshoot + over);
       else ++fx.irregular;
     }
+    if (exact && (fx.degree_error || fx.overshoot || (exact > 1 && fx.irregular))) return false;
   }
+  if (exact && !corners_and_covers()) return false;
   // A new face whose four edges all exist (old nodes, old edges) must not repeat a hex side
   // that is not on the front; a face with a new edge cannot exist yet.
-  for (int f = 0; f < 6; ++f) {
-    if (hp.cover[f] >= 0) continue;
-    bool all_old = true;
-    for (int k = 0; k < 4; ++k) {
-      const int e = hex::kFaceEdges[f][k];
-      all_old &= held[e] > 0 && !hp.fresh[ec(e, 0)] && !hp.fresh[ec(e, 1)];
-    }
-    if (!all_old) continue;
-    const uint8_t* fc = hex::kFaceCorners[f];
+  for (int k = 0; k < sh.nfaces; ++k) {
+    const uint8_t* fc = hex::kFaceCorners[sh.face[k]];
     const NodeId c4[4] = {hp.c[fc[0]], hp.c[fc[1]], hp.c[fc[2]], hp.c[fc[3]]};
     if (interior_face_exists(c4)) {
       fx.refusal = Refusal::face_exists;
-      return;
+      return !exact;
     }
   }
+  return true;
 }
 
-OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
+OpEffect Front::plan_hex(Op op, HexPlan& hp, int mode) const {
   OpEffect fx;
   fx.refusal = Refusal::shape;
   const uint32_t d = op.dart;
   if (d == kNoDart || !quad_alive(d >> 2)) return fx;
-  for (int i = 0; i < 6; ++i) hp.cover[i] = -1;
-  for (int i = 0; i < 8; ++i) {
-    hp.fresh[i] = false;
-    hp.c[i] = NodeId();
-  }
+  // The plan is laid out after the kind's test of the front around d (most tests fail).
+  const auto reset = [&]() {
+    for (int k = 0; k < 6; ++k) hp.cover[k] = -1;
+    for (int k = 0; k < 8; ++k) {
+      hp.fresh[k] = false;
+      hp.c[k] = NodeId();
+    }
+  };
   const uint32_t A = d >> 2, i = d & 3;
   const FrontQuad& qa = quads_[FrontQuadId(A)];
   const auto node = [&](uint32_t dart) { return dart_node(dart); };
@@ -405,6 +500,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
     case OpKind::cross: {
       const uint32_t db = rotate(d), dc = rotate(db);
       if (rotate(dc) != d) return fx;  // valence 3 around the start of d
+      reset();
       const uint32_t B = db >> 2, C = dc >> 2;
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -420,6 +516,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::blind: {
+      reset();
       const uint32_t t = twin(d), B = t >> 2, j = t & 3;
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -433,6 +530,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::strip: {
+      reset();
       const uint32_t t1 = twin(d), t3 = twin(qd(A, i + 2));
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -454,6 +552,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       // Both ends of d have valence 3: the fans u: A, C, B and v: A, B, D close up.
       if (rotate(dcq) != qd(B, j + 1) || rotate(qd(B, j + 1)) != d || rotate(ddq) != qd(A, i + 1))
         return fx;
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -473,6 +572,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       const uint32_t t3 = twin(qd(t2 >> 2, (t2 & 3) + 2));
       const uint32_t t4 = twin(qd(t3 >> 2, (t3 & 3) + 2));
       if (twin(qd(t4 >> 2, (t4 & 3) + 2)) != qd(A, i + 3)) return fx;  // a loop of length 4
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[1] = qa.n[(i + 1) & 3];
       hp.c[5] = qa.n[(i + 2) & 3];
@@ -490,6 +590,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::close5: {
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -511,6 +612,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::pillow: {
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -523,8 +625,11 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       return fx;
   }
   fx.refusal = Refusal::ok;
-  effect_of_hex(hp, fx);
-  if (fx.refusal != Refusal::ok) return fx;
+  if (!effect_of_hex(op.kind, hp, fx, mode > 0 ? mode : 0)) {
+    fx.refusal = Refusal::shape;  // not exact (only asked by check_exact, which says false)
+    return fx;
+  }
+  if (fx.refusal != Refusal::ok || mode != kPlanCommit) return fx;
   // Provisional positions of new corners: parallelepiped completion from the corners known.
   for (int c = 0; c < 8; ++c)
     if (!hp.fresh[c]) hp.pos[c] = xyz_[hp.c[c]];
@@ -930,7 +1035,25 @@ OpEffect Front::check(Op op) const {
     return plan_op_fold(op, fp);
   }
   HexPlan hp;
-  return plan_hex(op, hp);
+  return plan_hex(op, hp, kPlanCheck);
+}
+
+bool Front::check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const {
+  const auto exact = [&]() {
+    return fx.refusal == Refusal::ok && fx.degree_error == 0 && fx.overshoot == 0 &&
+           (!no_irregular || fx.irregular == 0);
+  };
+  switch (op.kind) {
+    case OpKind::cross: case OpKind::blind: case OpKind::strip: case OpKind::cap:
+    case OpKind::ring: case OpKind::close5: case OpKind::pillow: {
+      HexPlan hp;
+      fx = plan_hex(op, hp, no_irregular ? 2 : 1);
+      return exact();
+    }
+    default:
+      fx = check(op);
+      return exact();
+  }
 }
 
 // ---- commits ----------------------------------------------------------------------------------
@@ -1466,7 +1589,7 @@ Status Front::apply(Op op, Stc* out, Diag& d) {
     return commit_fold(fp, out, d);
   }
   HexPlan hp;
-  const OpEffect fx = plan_hex(op, hp);
+  const OpEffect fx = plan_hex(op, hp, kPlanCommit);
   if (fx.refusal != Refusal::ok)
     return d.fail(Status::weave_failed, "internal: %s at dart %u refused (%s)", op_name(op.kind),
                   op.dart, refusal_name(fx.refusal));

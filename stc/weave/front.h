@@ -156,6 +156,17 @@ class Front {
 
   // Validity and effect of an operation (pure).
   OpEffect check(Op op) const;
+  // Whether an operation is valid and exact: no finished edge off its target degree, no edge
+  // past its target, and (no_irregular) no irregular edge; then fx is check(op). Cheaper than
+  // check() for hex placements that are not exact: their validity is not decided.
+  bool check_exact(Op op, bool no_irregular, OpEffect& fx) const {
+    if (!may_fit(op)) {  // the usual answer, without a call
+      fx = OpEffect{};
+      fx.refusal = Refusal::shape;
+      return false;
+    }
+    return check_exact_planned(op, no_irregular, fx);
+  }
   // Applies a valid operation. out may be null (a search on a copy); otherwise the new hex,
   // links and flags are written to it. Appends every node whose neighbourhood changed to
   // touched() and wedge records to wedges().
@@ -255,7 +266,33 @@ class Front {
     NodeId from[2], into[2];       // node merges (from merged into into)
     int nmerge;
   };
-  OpEffect plan_hex(Op op, HexPlan& hp) const;
+  // mode: kPlanCommit (the effect and the new corners' positions), kPlanCheck (the effect), or
+  // 1 / 2 (check_exact: given up, refusal shape, once it cannot be exact; see effect_of_hex).
+  static constexpr int kPlanCheck = 0, kPlanCommit = -1;
+  OpEffect plan_hex(Op op, HexPlan& hp, int mode) const;
+  bool check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const;
+  // False when plan_hex would refuse op for its shape at once: a dead dart, or the front
+  // around the dart lacks the valence-3 fans (cross, cap) or the loop of four (ring) it needs.
+  bool may_fit(Op op) const {
+    const uint32_t d = op.dart;
+    if (d == kNoDart || !quad_alive(d >> 2)) return false;
+    const auto at = [](uint32_t q, uint32_t i) { return 4 * q + (i & 3); };
+    switch (op.kind) {
+      case OpKind::cross: return rotate(rotate(rotate(d))) == d;
+      case OpKind::cap: {
+        const uint32_t t = twin(d), bj = at(t >> 2, (t & 3) + 1);
+        return rotate(rotate(d)) == bj && rotate(bj) == d &&
+               rotate(rotate(t)) == at(d >> 2, (d & 3) + 1);
+      }
+      case OpKind::ring: {
+        const uint32_t t2 = twin(at(d >> 2, (d & 3) + 1));
+        const uint32_t t3 = twin(at(t2 >> 2, (t2 & 3) + 2));
+        const uint32_t t4 = twin(at(t3 >> 2, (t3 & 3) + 2));
+        return twin(at(t4 >> 2, (t4 & 3) + 2)) == at(d >> 2, (d & 3) + 3);
+      }
+      default: return true;
+    }
+  }
   OpEffect plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nfold,
                      FoldPlan& fp) const;
   // The whiskers a join at `dart` would fold onto themselves (darts at the corner to merge);
@@ -263,7 +300,7 @@ class Front {
   int folded_by_glue(uint32_t dart, uint32_t* wedge_darts, int cap) const;
   OpEffect plan_op_fold(Op op, FoldPlan& fp) const;
   bool is_wedge_hex(uint32_t h) const;
-  void effect_of_hex(const HexPlan& hp, OpEffect& fx) const;
+  bool effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const;
   // except[a]: the hex a merge may fold (a wedge being formed), or kNoDart.
   Refusal check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
                        const uint32_t* qd, int nd, const uint32_t* except = nullptr) const;

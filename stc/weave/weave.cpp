@@ -150,8 +150,18 @@ constexpr int kNumTunings = sizeof kTunings / sizeof kTunings[0];
 
 inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, const EvalMode& m,
                      Candidate& best) {
+  // Every score is at least the kind's rank and only a lower score replaces the best: an
+  // operation of a rank not below the best score cannot win and is not checked.
+  if (base_rank(k) >= best.score) return;
   const Op op{k, dart};
-  const OpEffect fx = f.check(op);
+  OpEffect fx;
+  // An ideal operation is an exact one (no degree error, overshoot or priced irregular edge):
+  // check_exact gives up on the others early, without deciding their validity.
+  if (ideal_only && k != OpKind::glue && m.w_irr >= 0) {
+    if (!f.check_exact(op, m.w_irr > 0, fx)) return;
+  } else {
+    fx = f.check(op);
+  }
   if (fx.refusal != Refusal::ok) return;
   if (ideal_only && !ideal(k, fx, m.w_irr)) return;
   if (!m.allow_growth && fx.front_change > 0) return;
