@@ -107,7 +107,70 @@ inline uint32_t uf_find(uint32_t* p, uint32_t x) {
 
 // ---- primal -----------------------------------------------------------------------------
 
-Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
+// The hex corners at each node: row v lists 8 * h + c for every live hex h whose corner c is
+// v, in hex order (a counting sort: linear). Node ids were range-checked by check_links.
+struct NodeCorners {
+  Vec<uint32_t> start, items;
+  explicit NodeCorners(Alloc& a) : start(a), items(a) {}
+};
+
+Status node_corners(const Stc& s, NodeCorners& nc, Diag& d) {
+  const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
+  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
+  if (!nc.start.assign(size_t(nn) + 1, 0u))
+    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
+  size_t n = 0;
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (!alive(s, h)) continue;
+    for (int c = 0; c < 8; ++c) ++nc.start[s.hex_nodes[HexId(h)].n[c].idx() + 1];
+    n += 8;
+  }
+  for (uint32_t v = 0; v < nn; ++v) nc.start[v + 1] += nc.start[v];
+  if (!nc.items.resize(n))
+    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (!alive(s, h)) continue;
+    for (uint32_t c = 0; c < 8; ++c) nc.items[nc.start[s.hex_nodes[HexId(h)].n[c].idx()]++] = h * 8 + c;
+  }
+  for (uint32_t v = nn; v > 0; --v) nc.start[v] = nc.start[v - 1];
+  nc.start[0] = 0;
+  return Status::ok;
+}
+
+// The three faces at each hex corner and the corner's position in each.
+struct CornerFaces {
+  uint8_t face[8][3], pos[8][3];
+  CornerFaces() {
+    uint8_t n[8] = {};
+    for (uint8_t f = 0; f < 6; ++f)
+      for (uint8_t k = 0; k < 4; ++k) {
+        const uint8_t c = hex::kFaceCorners[f][k];
+        face[c][n[c]] = f;
+        pos[c][n[c]++] = k;
+      }
+  }
+};
+const CornerFaces& corner_faces() {
+  static const CornerFaces t;
+  return t;
+}
+
+template <class T, class Less>
+void sort_small(T* b, T* e, Less less) {
+  if (e - b > 32) {
+    std::sort(b, e, less);
+    return;
+  }
+  for (T* i = b + 1; i < e; ++i) {
+    const T x = *i;
+    T* j = i;
+    for (; j > b && less(x, j[-1]); --j) *j = j[-1];
+    *j = x;
+  }
+}
+
+
+Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& nc, Diag& d) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
@@ -176,47 +239,80 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
     for (uint32_t q = 0; q < nq; ++q)
       if (!s.quad_link[QuadId(q)].valid())
         return broken(d, "quad-linked", "surface quad %u is on no hex", q + 1);
-  // face-in-two-hexes: sort the sides by their node sets.
+  // face-in-two-hexes: the sides in the order of their sorted node sets (then half-face), node
+  // by node: each side is taken at its smallest node, from that node's hex corners (the side's
+  // first corner on it), and each node's few sides are sorted in place. Linear, no big array.
   struct Key {
     uint32_t n[4];
     uint32_t hf;
   };
+  const auto key_less = [](const Key& a, const Key& b) {
+    if (a.n[1] != b.n[1]) return a.n[1] < b.n[1];
+    if (a.n[2] != b.n[2]) return a.n[2] < b.n[2];
+    if (a.n[3] != b.n[3]) return a.n[3] < b.n[3];
+    return a.hf < b.hf;
+  };
+  const auto same_nodes = [](const Key& a, const Key& b) {
+    return a.n[0] == b.n[0] && a.n[1] == b.n[1] && a.n[2] == b.n[2] && a.n[3] == b.n[3];
+  };
+  const CornerFaces& cf = corner_faces();
+  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   Vec<Key> keys(s.alloc());
-  if (!keys.reserve(size_t(nh) * 6))
-    return d.fail(Status::out_of_memory, "out of memory checking the faces of %u hexes", nh);
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (uint32_t f = 0; f < 6; ++f) {
-      Key k;
-      side_nodes(s, h * 6 + f, k.n);
-      std::sort(k.n, k.n + 4);
-      k.hf = h * 6 + f;
-      if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+  for (uint32_t v = 0; v < nn; ++v) {
+    keys.clear();
+    for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
+      const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
+      const Hex8& hx = s.hex_nodes[HexId(h)];
+      for (int t = 0; t < 3; ++t) {
+        const uint32_t f = cf.face[c][t];
+        const uint8_t* fc = hex::kFaceCorners[f];
+        Key k;
+        bool smallest = true;
+        int first = -1;
+        for (int i = 0; i < 4; ++i) {
+          k.n[i] = hx.n[fc[i]].idx();
+          smallest &= k.n[i] >= v;
+          if (first < 0 && k.n[i] == v) first = i;
+        }
+        if (!smallest || fc[first] != c) continue;
+        // Sorting network of four.
+        const auto cs = [&](int i, int j) {
+          if (k.n[j] < k.n[i]) {
+            const uint32_t x = k.n[i];
+            k.n[i] = k.n[j];
+            k.n[j] = x;
+          }
+        };
+        cs(0, 1);
+        cs(2, 3);
+        cs(0, 2);
+        cs(1, 3);
+        cs(1, 2);
+        k.hf = h * 6 + f;
+        if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+      }
     }
-  }
-  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-    const int c = memcmp(a.n, b.n, sizeof a.n);
-    return c != 0 ? c < 0 : a.hf < b.hf;
-  });
-  for (size_t i = 0; i < keys.size();) {
-    size_t j = i + 1;
-    while (j < keys.size() && memcmp(keys[j].n, keys[i].n, sizeof keys[i].n) == 0) ++j;
-    const Key& k = keys[i];
-    if (j - i > 2)
-      return broken(d, "face-in-two-hexes", "the face %u %u %u %u is on %zu hex sides: %s, %s, %s",
-                    k.n[0] + 1, k.n[1] + 1, k.n[2] + 1, k.n[3] + 1, j - i, HfText(k.hf).s,
-                    HfText(keys[i + 1].hf).s, HfText(keys[i + 2].hf).s);
-    if (j - i == 2) {
-      const Link a = s.link[HalfFaceId(k.hf)], b = s.link[HalfFaceId(keys[i + 1].hf)];
-      const bool paired = a.is_half_face() && a.half_face().idx() == keys[i + 1].hf;
-      const bool front = partial && !a.is_half_face() && !b.is_half_face();
-      if (!paired && !front && !wedge(s, k.hf / 6))
-        return broken(d, "face-in-two-hexes",
-                      "%s and %s are on the same nodes %u %u %u %u but not linked to each other",
-                      HfText(k.hf).s, HfText(keys[i + 1].hf).s, k.n[0] + 1, k.n[1] + 1, k.n[2] + 1,
-                      k.n[3] + 1);
+    sort_small(keys.begin(), keys.end(), key_less);
+    for (size_t i = 0; i < keys.size();) {
+      size_t j = i + 1;
+      while (j < keys.size() && same_nodes(keys[j], keys[i])) ++j;
+      const Key& k = keys[i];
+      if (j - i > 2)
+        return broken(d, "face-in-two-hexes", "the face %u %u %u %u is on %zu hex sides: %s, %s, %s",
+                      k.n[0] + 1, k.n[1] + 1, k.n[2] + 1, k.n[3] + 1, j - i, HfText(k.hf).s,
+                      HfText(keys[i + 1].hf).s, HfText(keys[i + 2].hf).s);
+      if (j - i == 2) {
+        const Link a = s.link[HalfFaceId(k.hf)], b = s.link[HalfFaceId(keys[i + 1].hf)];
+        const bool paired = a.is_half_face() && a.half_face().idx() == keys[i + 1].hf;
+        const bool front = partial && !a.is_half_face() && !b.is_half_face();
+        if (!paired && !front && !wedge(s, k.hf / 6))
+          return broken(d, "face-in-two-hexes",
+                        "%s and %s are on the same nodes %u %u %u %u but not linked to each other",
+                        HfText(k.hf).s, HfText(keys[i + 1].hf).s, k.n[0] + 1, k.n[1] + 1,
+                        k.n[2] + 1, k.n[3] + 1);
+      }
+      i = j;
     }
-    i = j;
   }
   return Status::ok;
 }
@@ -437,15 +533,35 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
                     D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1, seen);
   }
   if (!any_wedge && ne) {
-    Vec<uint64_t> pairs(s.alloc());
-    if (!pairs.resize(ne)) return d.fail(Status::out_of_memory, "out of memory checking 2-cells");
+    // two-cell-distinct: the 2-cells grouped by their smaller node (counting sort), a repeated
+    // larger node within a group is a repeated pair; the smallest repeated pair is reported.
+    const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
+    Vec<uint32_t> start(s.alloc()), other(s.alloc()), mark(s.alloc());
+    if (!start.assign(size_t(nn) + 1, 0u) || !other.resize(ne) || !mark.assign(nn, kNone))
+      return d.fail(Status::out_of_memory, "out of memory checking 2-cells");
+    for (uint32_t id = 0; id < ne; ++id) {
+      const uint32_t a = D.edge_a[EdgeId(id)].idx(), b = D.edge_b[EdgeId(id)].idx();
+      if (a >= nn || b >= nn)
+        return broken(d, "two-cell-nodes", "2-cell %u names nodes %u-%u of %u", id + 1, a + 1,
+                      b + 1, nn);
+      ++start[a + 1];
+    }
+    for (uint32_t v = 0; v < nn; ++v) start[v + 1] += start[v];
     for (uint32_t id = 0; id < ne; ++id)
-      pairs[id] = (uint64_t(D.edge_a[EdgeId(id)].idx()) << 32) | D.edge_b[EdgeId(id)].idx();
-    std::sort(pairs.begin(), pairs.end());
-    for (uint32_t i = 1; i < ne; ++i)
-      if (pairs[i] == pairs[i - 1])
-        return broken(d, "two-cell-distinct", "the mesh edge %u-%u is on two 2-cells",
-                      uint32_t(pairs[i] >> 32) + 1, uint32_t(pairs[i]) + 1);
+      other[start[D.edge_a[EdgeId(id)].idx()]++] = D.edge_b[EdgeId(id)].idx();
+    for (uint32_t a = 0, lo = 0; a < nn; ++a) {
+      const uint32_t hi = start[a];
+      uint32_t dup = kNone;
+      for (uint32_t i = lo; i < hi; ++i) {
+        const uint32_t b = other[i];
+        if (mark[b] == a && b < dup) dup = b;
+        mark[b] = a;
+      }
+      if (dup != kNone)
+        return broken(d, "two-cell-distinct", "the mesh edge %u-%u is on two 2-cells", a + 1,
+                      dup + 1);
+      lo = hi;
+    }
   }
   return Status::ok;
 }
@@ -877,55 +993,48 @@ Status check_links(const Stc& s, bool allow_open, Diag& d) {
 }
 
 // Strict: faces (interior ones once) keyed by each corner and its two neighbours; equal keys of
-// distinct faces are a digon.
-Status check_face_digons(const Stc& s, Diag& d) {
+// distinct faces are a digon. Node by node, from the node's hex corners (no wedge hex here:
+// every corner of a hex is a distinct node), each node's dozen keys sorted in place.
+static Status check_face_digons(const Stc& s, const NodeCorners& nc, Diag& d) {
   struct Key {
-    uint32_t v, a, b, hf;
+    uint32_t a, b, hf;
   };
+  const auto less = [](const Key& x, const Key& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.hf < y.hf;
+  };
+  const CornerFaces& cf = corner_faces();
+  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   Vec<Key> keys(s.alloc());
-  for (HexId h : s.hex_nodes.ids()) {
-    if (!alive(s, h.idx())) continue;
-    const Hex8& hx = s.hex_nodes[h];
-    for (uint32_t f = 0; f < 6; ++f) {
-      const HalfFaceId hf = half_face(h, f);
-      const Link l = s.link[hf];
-      if (l.is_half_face() && l.half_face() < hf) continue;
-      for (int k = 0; k < 4; ++k) {
-        const uint32_t v = hx.n[hex::kFaceCorners[f][k]].idx();
-        uint32_t a = hx.n[hex::kFaceCorners[f][(k + 1) & 3]].idx();
-        uint32_t b = hx.n[hex::kFaceCorners[f][(k + 3) & 3]].idx();
+  for (uint32_t v = 0; v < nn; ++v) {
+    keys.clear();
+    for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
+      const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
+      const Hex8& hx = s.hex_nodes[HexId(h)];
+      for (int t = 0; t < 3; ++t) {
+        const uint32_t f = cf.face[c][t], k = cf.pos[c][t];
+        const HalfFaceId hf = half_face(HexId(h), f);
+        const Link l = s.link[hf];
+        if (l.is_half_face() && l.half_face() < hf) continue;
+        const uint8_t* fc = hex::kFaceCorners[f];
+        uint32_t a = hx.n[fc[(k + 1) & 3]].idx();
+        uint32_t b = hx.n[fc[(k + 3) & 3]].idx();
         if (b < a) std::swap(a, b);
-        if (!keys.push_back(Key{v, a, b, hf.idx()}))
+        if (!keys.push_back(Key{a, b, hf.idx()}))
           return d.fail(Status::out_of_memory, "out of memory checking face digons");
       }
     }
-  }
-  // Grouped by node (a counting sort: linear), then each node's dozen keys sorted.
-  const size_t nn = s.node_xyz.size();
-  Vec<uint32_t> start(s.alloc());
-  Vec<Key> by_node(s.alloc());
-  if (!start.assign(nn + 1, 0u) || !by_node.resize(keys.size()))
-    return d.fail(Status::out_of_memory, "out of memory checking face digons");
-  for (const Key& k : keys) ++start[k.v + 1];
-  for (size_t v = 0; v < nn; ++v) start[v + 1] += start[v];
-  for (const Key& k : keys) by_node[start[k.v]++] = k;
-  keys.swap(by_node);
-  for (size_t v = nn; v > 0; --v) start[v] = start[v - 1];
-  start[0] = 0;
-  for (size_t v = 0; v < nn; ++v)
-    std::sort(keys.begin() + start[v], keys.begin() + start[v + 1], [](const Key& x, const Key& y) {
-      if (x.a != y.a) return x.a < y.a;
-      if (x.b != y.b) return x.b < y.b;
-      return x.hf < y.hf;
-    });
-  for (size_t i = 0; i + 1 < keys.size(); ++i) {
-    const Key &x = keys[i], &y = keys[i + 1];
-    if (x.v != y.v || x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
-    return broken(d, "face-digon",
-                  "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
-                  "and %u-%u",
-                  x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, x.v + 1,
-                  x.a + 1, x.v + 1, x.b + 1);
+    sort_small(keys.begin(), keys.end(), less);
+    for (size_t i = 0; i + 1 < keys.size(); ++i) {
+      const Key &x = keys[i], &y = keys[i + 1];
+      if (x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
+      return broken(d, "face-digon",
+                    "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
+                    "and %u-%u",
+                    x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, v + 1,
+                    x.a + 1, v + 1, x.b + 1);
+    }
   }
   return Status::ok;
 }
@@ -933,7 +1042,9 @@ Status check_face_digons(const Stc& s, Diag& d) {
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial;
   STC_TRY(check_links(s, partial, d));
-  STC_TRY(check_corners_and_faces(s, flags, d));
+  NodeCorners nc(s.alloc());
+  STC_TRY(node_corners(s, nc, d));
+  STC_TRY(check_corners_and_faces(s, flags, nc, d));
   if (!s.dual_valid) return Status::ok;
   STC_TRY(check_dual_sizes(s, d));
   STC_TRY(check_two_cells(s, flags, d));
@@ -941,7 +1052,7 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
   if (!partial) STC_TRY(check_vertex_links(s, d));
-  if (flags & kCheckStrict) STC_TRY(check_face_digons(s, d));
+  if (flags & kCheckStrict) STC_TRY(check_face_digons(s, nc, d));
   return Status::ok;
 }
 
