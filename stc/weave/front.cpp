@@ -281,14 +281,12 @@ bool Front::node_has_corner(NodeId v, uint32_t dart) const {
 namespace {
 
 // What effect_of_hex needs of a placement's pattern (which faces it covers, which corners are
-// new), derived once from the hex table: the corner pairs that may repeat a node, the covered
-// faces, the edges with old endpoints and how many covered faces hold each, and the uncovered
-// faces whose four edges are old.
+// new), derived once from the hex table: the covered faces, the edges with old endpoints and
+// how many covered faces hold each, and the uncovered faces whose four edges are old.
 struct HexShape {
   uint8_t cover_mask = 0, fresh_mask = 0;
-  uint8_t ncover = 0, npairs = 0, nedges = 0, nfaces = 0;
+  uint8_t ncover = 0, nedges = 0, nfaces = 0;
   uint8_t cover[6];
-  uint8_t pair[28][2];
   uint8_t edge[12], held[12];
   uint8_t face[6];
 };
@@ -299,12 +297,6 @@ void make_shape(uint8_t cover_mask, uint8_t fresh_mask, HexShape& s) {
   s.fresh_mask = fresh_mask;
   const auto covered = [&](int f) { return (cover_mask >> f) & 1; };
   const auto fresh = [&](int c) { return (fresh_mask >> c) & 1; };
-  for (int a = 0; a < 8; ++a)
-    for (int b = 0; b < a; ++b)
-      if (!fresh(a) && !fresh(b)) {
-        s.pair[s.npairs][0] = uint8_t(a);
-        s.pair[s.npairs++][1] = uint8_t(b);
-      }
   for (int f = 0; f < 6; ++f)
     if (covered(f)) s.cover[s.ncover++] = uint8_t(f);
   int held[12];
@@ -366,11 +358,16 @@ bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exac
   const HexShape& sh = *sp;
   fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
   const auto corners_and_covers = [&]() {
-    for (int p = 0; p < sh.npairs; ++p)
-      if (hp.c[sh.pair[p][0]] == hp.c[sh.pair[p][1]]) {
-        fx.refusal = Refusal::repeated_node;
-        return false;
-      }
+    // New corners get distinct stand-ins that no node id reaches; then all 28 pairs at once.
+    uint32_t x[8];
+    for (int c = 0; c < 8; ++c) x[c] = hp.fresh[c] ? 0xfffffff0u + uint32_t(c) : hp.c[c].idx();
+    bool repeated = false;
+    for (int a = 1; a < 8; ++a)
+      for (int b = 0; b < a; ++b) repeated |= x[a] == x[b];
+    if (repeated) {
+      fx.refusal = Refusal::repeated_node;
+      return false;
+    }
     uint32_t back_hex[6];
     int nb = 0;
     for (int k = 0; k < sh.ncover; ++k) {

@@ -148,8 +148,10 @@ struct Tuning {
 constexpr Tuning kTunings[] = {{4, 0, 0}, {0, 1, 1}, {0, 0, 1}};
 constexpr int kNumTunings = sizeof kTunings / sizeof kTunings[0];
 
-inline void consider(const Front& f, OpKind k, uint32_t dart, bool ideal_only, const EvalMode& m,
-                     Candidate& best) {
+// Inlined: evaluate calls it a few times per dart, and most calls end at the first test.
+__attribute__((always_inline)) inline void consider(const Front& f, OpKind k, uint32_t dart,
+                                                  bool ideal_only, const EvalMode& m,
+                                                  Candidate& best) {
   // Every score is at least the kind's rank and only a lower score replaces the best: an
   // operation of a rank not below the best score cannot win and is not checked.
   if (base_rank(k) >= best.score) return;
