@@ -69,16 +69,17 @@ const char* refusal_name(Refusal r) {
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a), free_hex_refs_(a) {}
+      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
       !nodes_.copy_from(o.nodes_) || !xyz_.copy_from(o.xyz_) || !edges_.copy_from(o.edges_) ||
       !free_edges_.copy_from(o.free_edges_) || !touched_.copy_from(o.touched_) ||
       !wedges_.copy_from(o.wedges_) || !hex_corners_.copy_from(o.hex_corners_) ||
-      !hex_refs_.copy_from(o.hex_refs_) || !free_hex_refs_.copy_from(o.free_hex_refs_))
+      !hex_refs_.copy_from(o.hex_refs_))
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
+  free_hex_ref_ = o.free_hex_ref_;
   live_quads_ = o.live_quads_;
   first_hex_ = o.first_hex_;
   next_hex_ = o.next_hex_;
@@ -118,7 +119,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   wedges_.clear();
   hex_corners_.clear();
   hex_refs_.clear();
-  free_hex_refs_.clear();
+  free_hex_ref_ = kNone;
   stats_ = FrontStats{};
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
@@ -1141,26 +1142,27 @@ void Front::fix_node_dart(NodeId v) {
 
 Status Front::add_node_hex(NodeId v, uint32_t h, Diag& d) {
   uint32_t r;
-  if (!free_hex_refs_.empty()) {
-    r = free_hex_refs_.back();
-    free_hex_refs_.pop_back();
+  if (free_hex_ref_ != kNone) {
+    r = free_hex_ref_;
+    free_hex_ref_ = hex_refs_[r].next;
   } else {
     r = static_cast<uint32_t>(hex_refs_.size());
     if (!hex_refs_.push_back(HexRef{}))
       return d.fail(Status::out_of_memory, "out of memory listing the hexes at node %u", v.idx() + 1);
   }
+  if (nodes_[v].hexes == kNone) nodes_[v].hexes_tail = r;
   hex_refs_[r] = HexRef{h, nodes_[v].hexes};
   nodes_[v].hexes = r;
   return Status::ok;
 }
 
 void Front::release_node_hexes(NodeId v) {
-  for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
-    const uint32_t next = hex_refs_[r].next;
-    (void)free_hex_refs_.push_back(r);
-    r = next;
-  }
-  nodes_[v].hexes = kNone;
+  // The whole list joins the free list at once (through its tail): no walk.
+  FrontNode& fn = nodes_[v];
+  if (fn.hexes == kNone) return;
+  hex_refs_[fn.hexes_tail].next = free_hex_ref_;
+  free_hex_ref_ = fn.hexes;
+  fn.hexes = kNone;
 }
 
 bool Front::share_hex(NodeId u, NodeId v, uint32_t except) const {
@@ -1424,17 +1426,11 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
     e = next;
   }
   nodes_[from].edges = kNone;
-  // Hex lists: from's hexes are now at into.
-  {
-    uint32_t r = nodes_[from].hexes, last = kNone;
-    for (uint32_t g = 0; r != kNone && g < (1u << 20); ++g) {
-      last = r;
-      r = hex_refs_[r].next;
-    }
-    if (last != kNone) {
-      hex_refs_[last].next = nodes_[into].hexes;
-      nodes_[into].hexes = nodes_[from].hexes;
-    }
+  // Hex lists: from's hexes are now at into (from's list first).
+  if (nodes_[from].hexes != kNone) {
+    hex_refs_[nodes_[from].hexes_tail].next = nodes_[into].hexes;
+    if (nodes_[into].hexes == kNone) nodes_[into].hexes_tail = nodes_[from].hexes_tail;
+    nodes_[into].hexes = nodes_[from].hexes;
     nodes_[from].hexes = kNone;
   }
   // Corners: the two fans were joined by the rewiring; rename every corner of the joint fan.
@@ -1878,6 +1874,13 @@ Status Front::validate(Diag& d) const {
                       i, u.idx() + 1, v.idx() + 1, f.edge[i], edge(u, v).idx());
       if (!node_has_corner(u, nodes_[u].dart))
         return d.fail(Status::weave_failed, "node %u on the front has no live dart", u.idx() + 1);
+      if (nodes_[u].hexes != kNone) {
+        uint32_t r = nodes_[u].hexes, g = 0;
+        while (hex_refs_[r].next != kNone && ++g < (1u << 20)) r = hex_refs_[r].next;
+        if (r != nodes_[u].hexes_tail)
+          return d.fail(Status::weave_failed, "node %u: its hex list ends at %u, not at its tail %u",
+                        u.idx() + 1, r, nodes_[u].hexes_tail);
+      }
     }
     // Each front edge in exactly two front quads: the fan of every corner is one cycle
     // containing this corner.

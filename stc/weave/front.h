@@ -38,6 +38,7 @@ struct FrontNode {
   uint32_t parent;  // union-find of merged nodes (itself for a representative)
   uint32_t hexes;   // head of the node's list of hexes (kept while the node is on the front)
   uint8_t flags;
+  uint32_t hexes_tail;  // last entry of that list (meaningful while `hexes` is not empty)
 };
 
 enum FrontEdgeFlag : uint8_t {
@@ -341,7 +342,7 @@ class Front {
     uint32_t hex, next;
   };
   Vec<HexRef> hex_refs_;
-  Vec<uint32_t> free_hex_refs_;
+  uint32_t free_hex_ref_ = 0xffffffffu;  // free entries of hex_refs_, linked through next
   size_t live_quads_ = 0;
   uint32_t first_hex_ = 0, next_hex_ = 0, first_new_node_ = 0;
   BlockId block_;
