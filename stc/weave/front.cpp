@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 
 #include "stc/core/hex_table.h"
 
@@ -68,16 +69,17 @@ const char* refusal_name(Refusal r) {
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a), free_hex_refs_(a) {}
+      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
       !nodes_.copy_from(o.nodes_) || !xyz_.copy_from(o.xyz_) || !edges_.copy_from(o.edges_) ||
       !free_edges_.copy_from(o.free_edges_) || !touched_.copy_from(o.touched_) ||
       !wedges_.copy_from(o.wedges_) || !hex_corners_.copy_from(o.hex_corners_) ||
-      !hex_refs_.copy_from(o.hex_refs_) || !free_hex_refs_.copy_from(o.free_hex_refs_))
+      !hex_refs_.copy_from(o.hex_refs_))
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
+  free_hex_ref_ = o.free_hex_ref_;
   live_quads_ = o.live_quads_;
   first_hex_ = o.first_hex_;
   next_hex_ = o.next_hex_;
@@ -117,7 +119,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   wedges_.clear();
   hex_corners_.clear();
   hex_refs_.clear();
-  free_hex_refs_.clear();
+  free_hex_ref_ = kNone;
   stats_ = FrontStats{};
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
@@ -186,6 +188,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       nodes_[v].edges = id;
     }
   }
+  for (uint32_t k = 0; k < nq; ++k) set_dart_edges(k);
   live_quads_ = nq;
   first_hex_ = next_hex_ = first_hex;
   first_new_node_ = first_new_node;
@@ -225,7 +228,7 @@ FrontEdgeId Front::edge(NodeId u, NodeId v) const {
 }
 
 int Front::remaining(uint32_t dart) const {
-  const FrontEdgeId e = edge(dart_node(dart), dart_node(twin(dart)));
+  const FrontEdgeId e = dart_edge(dart);
   if (!e.valid()) return 4;
   return int(edges_[e].target) - int(edges_[e].hexes);
 }
@@ -258,6 +261,11 @@ uint32_t Front::component_size(uint32_t q0, uint32_t limit) const {
   return static_cast<uint32_t>(queue.size() < limit ? queue.size() : limit);
 }
 
+void Front::set_dart_edges(uint32_t q) {
+  FrontQuad& f = quads_[FrontQuadId(q)];
+  for (int i = 0; i < 4; ++i) f.edge[i] = edge(f.n[i], f.n[(i + 1) & 3]).idx();
+}
+
 uint32_t Front::dart_of(uint32_t q, NodeId v) const {
   const FrontQuad& f = quads_[FrontQuadId(q)];
   for (int i = 0; i < 4; ++i)
@@ -271,66 +279,178 @@ bool Front::node_has_corner(NodeId v, uint32_t dart) const {
 
 // ---- plans ------------------------------------------------------------------------------------
 
+namespace {
+
+// What effect_of_hex needs of a placement's pattern (which faces it covers, which corners are
+// new), derived once from the hex table: the covered faces, the edges with old endpoints and
+// how many covered faces hold each, and the uncovered faces whose four edges are old.
+struct HexShape {
+  uint8_t cover_mask = 0, fresh_mask = 0;
+  uint8_t ncover = 0, nedges = 0, nfaces = 0;
+  uint8_t cover[6];
+  uint8_t edge[12], held[12];
+  uint8_t face[6];
+};
+
+void make_shape(uint8_t cover_mask, uint8_t fresh_mask, HexShape& s) {
+  s = HexShape{};
+  s.cover_mask = cover_mask;
+  s.fresh_mask = fresh_mask;
+  const auto covered = [&](int f) { return (cover_mask >> f) & 1; };
+  const auto fresh = [&](int c) { return (fresh_mask >> c) & 1; };
+  for (int f = 0; f < 6; ++f)
+    if (covered(f)) s.cover[s.ncover++] = uint8_t(f);
+  int held[12];
+  for (int e = 0; e < 12; ++e) {
+    held[e] = covered(hex::kEdgeFaces[e][0]) + covered(hex::kEdgeFaces[e][1]);
+    if (fresh(ec(e, 0)) || fresh(ec(e, 1))) continue;
+    s.edge[s.nedges] = uint8_t(e);
+    s.held[s.nedges++] = uint8_t(held[e]);
+  }
+  for (int f = 0; f < 6; ++f) {
+    if (covered(f)) continue;
+    bool all_old = true;
+    for (int k = 0; k < 4; ++k) {
+      const int e = hex::kFaceEdges[f][k];
+      all_old &= held[e] > 0 && !fresh(ec(e, 0)) && !fresh(ec(e, 1));
+    }
+    if (all_old) s.face[s.nfaces++] = uint8_t(f);
+  }
+}
+
+// The patterns plan_hex makes, one per kind (cover mask by local face, fresh mask by corner).
+struct ShapeTable {
+  HexShape kind[kOpKinds];
+  ShapeTable() {
+    const auto bits = [](std::initializer_list<int> l) {
+      uint8_t m = 0;
+      for (int x : l) m = uint8_t(m | (1u << x));
+      return m;
+    };
+    make_shape(bits({0, 2, 4}), bits({6}), kind[int(OpKind::cross)]);
+    make_shape(bits({0, 4}), bits({5, 6}), kind[int(OpKind::blind)]);
+    make_shape(bits({0, 1, 4}), 0, kind[int(OpKind::strip)]);
+    make_shape(bits({0, 2, 3, 4}), 0, kind[int(OpKind::cap)]);
+    make_shape(bits({0, 1, 2, 3}), 0, kind[int(OpKind::ring)]);
+    make_shape(bits({0, 1, 2, 3, 4}), 0, kind[int(OpKind::close5)]);
+    make_shape(bits({4}), bits({4, 5, 6, 7}), kind[int(OpKind::pillow)]);
+  }
+};
+
+}  // namespace
+
 // Checks shared by every hex placement: distinct corners and covered quads, no two covered
 // faces of one hex, no new edge duplicating an existing one, and the degree of every edge the
-// hex finishes. Fills the scoring effect.
-void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
-  int k = 0;
-  for (int f = 0; f < 6; ++f) k += hp.cover[f] >= 0;
-  fx.front_change = static_cast<int16_t>(6 - 2 * k);
-  for (int a = 0; a < 8; ++a)
-    for (int b = 0; b < a; ++b)
-      if (!hp.fresh[a] && !hp.fresh[b] && hp.c[a] == hp.c[b]) {
-        fx.refusal = Refusal::repeated_node;
-        return;
-      }
-  uint32_t back_hex[6];
-  int nb = 0;
-  for (int f = 0; f < 6; ++f) {
-    if (hp.cover[f] < 0) continue;
-    for (int g = 0; g < f; ++g)
-      if (hp.cover[g] == hp.cover[f]) {
-        fx.refusal = Refusal::shape;
-        return;
-      }
-    const Link b = quads_[FrontQuadId(uint32_t(hp.cover[f]))].back;
-    if (b.is_half_face()) {
-      const uint32_t h = hex_of(b.half_face()).idx();
-      for (int i = 0; i < nb; ++i)
-        if (back_hex[i] == h) {
-          fx.refusal = Refusal::double_cross;
-          return;
+// hex finishes. Fills the scoring effect. With `exact` (1: no degree error or overshoot, 2: no
+// irregular edge either) the edges are scored first and the placement is given up (false) as
+// soon as it cannot be exact: whether an inexact placement is valid is not needed then, and
+// an exact one passes every check as in the plain order.
+bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const {
+  static const ShapeTable table;  // built once (thread-safe static initialisation)
+  uint8_t cover_mask = 0, fresh_mask = 0;
+  for (int f = 0; f < 6; ++f) cover_mask = uint8_t(cover_mask | (hp.cover[f] >= 0 ? 1u << f : 0u));
+  for (int c = 0; c < 8; ++c) fresh_mask = uint8_t(fresh_mask | (hp.fresh[c] ? 1u << c : 0u));
+  HexShape own;
+  const HexShape* sp = &table.kind[int(kind) < kOpKinds ? int(kind) : 0];
+  if (sp->cover_mask != cover_mask || sp->fresh_mask != fresh_mask) {
+    make_shape(cover_mask, fresh_mask, own);
+    sp = &own;
+  }
+  const HexShape& sh = *sp;
+  fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
+  const auto corners_and_covers = [&]() {
+    // New corners get distinct stand-ins that no node id reaches; then all 28 pairs at once.
+    uint32_t x[8];
+    for (int c = 0; c < 8; ++c) x[c] = hp.fresh[c] ? 0xfffffff0u + uint32_t(c) : hp.c[c].idx();
+    bool repeated = false;
+    for (int a = 1; a < 8; ++a)
+      for (int b = 0; b < a; ++b) repeated |= x[a] == x[b];
+    if (repeated) {
+      fx.refusal = Refusal::repeated_node;
+      return false;
+    }
+    uint32_t back_hex[6];
+    int nb = 0;
+    for (int k = 0; k < sh.ncover; ++k) {
+      const int f = sh.cover[k];
+      for (int g = 0; g < k; ++g)
+        if (hp.cover[sh.cover[g]] == hp.cover[f]) {
+          fx.refusal = Refusal::shape;
+          return false;
         }
-      back_hex[nb++] = h;
+      const Link b = quads_[FrontQuadId(uint32_t(hp.cover[f]))].back;
+      if (b.is_half_face()) {
+        const uint32_t h = hex_of(b.half_face()).idx();
+        for (int i = 0; i < nb; ++i)
+          if (back_hex[i] == h) {
+            fx.refusal = Refusal::double_cross;
+            return false;
+          }
+        back_hex[nb++] = h;
+      }
+    }
+    return true;
+  };
+  if (!exact && !corners_and_covers()) return true;
+  // The record of an edge on a covered face is its quad's cached one (the quad's corners are
+  // the face's corners): no edge list walk for the edges that stay or leave the front.
+  uint32_t rec[12];
+  for (int e = 0; e < 12; ++e) rec[e] = kNone;
+  for (int k = 0; k < sh.ncover; ++k) {
+    const int f = sh.cover[k];
+    const FrontQuad& q = quads_[FrontQuadId(uint32_t(hp.cover[f]))];
+    const uint8_t* fc = hex::kFaceCorners[f];
+    // The quad runs through the face's corners from its corner j0, in the face's order (face
+    // edge i joins face corners i and i+1) or against it.
+    int j0 = 0;
+    while (j0 < 4 && q.n[j0] != hp.c[fc[0]]) ++j0;
+    bool fwd = j0 < 4, rev = j0 < 4;
+    for (int i = 1; i < 4 && (fwd || rev); ++i) {
+      fwd = fwd && q.n[(j0 + i) & 3] == hp.c[fc[i]];
+      rev = rev && q.n[(j0 - i) & 3] == hp.c[fc[i]];
+    }
+    if (fwd) {
+      for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + i) & 3];
+    } else if (rev) {
+      for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + 3 - i) & 3];
+    } else {
+      for (int i = 0; i < 4; ++i) {
+        const int e = hex::kFaceEdges[f][i];
+        const NodeId a = hp.c[ec(e, 0)], b = hp.c[ec(e, 1)];
+        for (int j = 0; j < 4; ++j) {
+          const NodeId u = q.n[j], v = q.n[(j + 1) & 3];
+          if ((u == a && v == b) || (u == b && v == a)) {
+            rec[e] = q.edge[j];
+            break;
+          }
+        }
+      }
     }
   }
-  // How many covered faces hold each hex edge (from the table: an edge is on two faces): two
-  // means the edge leaves the front, one that it stays with one more hex, none that it is new.
-  int held[12];
-  for (int e = 0; e < 12; ++e)
-    held[e] = (hp.cover[hex::kEdgeFaces[e][0]] >= 0) + (hp.cover[hex::kEdgeFaces[e][1]] >= 0);
-  for (int e = 0; e < 12; ++e) {
-    const int a = ec(e, 0), b = ec(e, 1);
-    if (hp.fresh[a] || hp.fresh[b]) continue;
-    const FrontEdgeId r = edge(hp.c[a], hp.c[b]);
-    if (held[e] == 0) {
+  // held (from the shape): how many covered faces hold the edge; two means the edge leaves the
+  // front, one that it stays with one more hex, none that it is new.
+  for (int k = 0; k < sh.nedges; ++k) {
+    const int e = sh.edge[k], held = sh.held[k];
+    const FrontEdgeId r =
+        rec[e] != kNone ? FrontEdgeId(rec[e]) : edge(hp.c[ec(e, 0)], hp.c[ec(e, 1)]);
+    if (held == 0) {
       if (r.valid()) {
         fx.refusal = Refusal::edge_exists;
-        return;
+        return !exact;
       }
       continue;
     }
     if (!r.valid()) {  // a front edge always has a record
       fx.refusal = Refusal::shape;
-      return;
+      return !exact;
     }
     const FrontEdge& er = edges_[r];
     const int after = int(er.hexes) + 1;
-    if (held[e] == 2) {
+    if (held == 2) {
       const int need = (er.flags & kEdgeSurface) ? 1 : min_interior_degree_;
       if (after < need) {
         fx.refusal = Refusal::low_degree;
-        return;
+        return !exact;
       }
       ++fx.finished;
       if (!(er.flags & kEdgeSurface) && (after == 3 || after == 5))
@@ -342,36 +462,35 @@ void Front::effect_of_hex(const HexPlan& hp, OpEffect& fx) const {
       if (over > 0) fx.overshoot = static_cast<int16_t>(fx.overshoot + over);
       else ++fx.irregular;
     }
+    if (exact && (fx.degree_error || fx.overshoot || (exact > 1 && fx.irregular))) return false;
   }
+  if (exact && !corners_and_covers()) return false;
   // A new face whose four edges all exist (old nodes, old edges) must not repeat a hex side
   // that is not on the front; a face with a new edge cannot exist yet.
-  for (int f = 0; f < 6; ++f) {
-    if (hp.cover[f] >= 0) continue;
-    bool all_old = true;
-    for (int k = 0; k < 4; ++k) {
-      const int e = hex::kFaceEdges[f][k];
-      all_old &= held[e] > 0 && !hp.fresh[ec(e, 0)] && !hp.fresh[ec(e, 1)];
-    }
-    if (!all_old) continue;
-    const uint8_t* fc = hex::kFaceCorners[f];
+  for (int k = 0; k < sh.nfaces; ++k) {
+    const uint8_t* fc = hex::kFaceCorners[sh.face[k]];
     const NodeId c4[4] = {hp.c[fc[0]], hp.c[fc[1]], hp.c[fc[2]], hp.c[fc[3]]};
     if (interior_face_exists(c4)) {
       fx.refusal = Refusal::face_exists;
-      return;
+      return !exact;
     }
   }
+  return true;
 }
 
-OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
+OpEffect Front::plan_hex(Op op, HexPlan& hp, int mode) const {
   OpEffect fx;
   fx.refusal = Refusal::shape;
   const uint32_t d = op.dart;
   if (d == kNoDart || !quad_alive(d >> 2)) return fx;
-  for (int i = 0; i < 6; ++i) hp.cover[i] = -1;
-  for (int i = 0; i < 8; ++i) {
-    hp.fresh[i] = false;
-    hp.c[i] = NodeId();
-  }
+  // The plan is laid out after the kind's test of the front around d (most tests fail).
+  const auto reset = [&]() {
+    for (int k = 0; k < 6; ++k) hp.cover[k] = -1;
+    for (int k = 0; k < 8; ++k) {
+      hp.fresh[k] = false;
+      hp.c[k] = NodeId();
+    }
+  };
   const uint32_t A = d >> 2, i = d & 3;
   const FrontQuad& qa = quads_[FrontQuadId(A)];
   const auto node = [&](uint32_t dart) { return dart_node(dart); };
@@ -379,6 +498,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
     case OpKind::cross: {
       const uint32_t db = rotate(d), dc = rotate(db);
       if (rotate(dc) != d) return fx;  // valence 3 around the start of d
+      reset();
       const uint32_t B = db >> 2, C = dc >> 2;
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -394,6 +514,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::blind: {
+      reset();
       const uint32_t t = twin(d), B = t >> 2, j = t & 3;
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -407,6 +528,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::strip: {
+      reset();
       const uint32_t t1 = twin(d), t3 = twin(qd(A, i + 2));
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
@@ -428,6 +550,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       // Both ends of d have valence 3: the fans u: A, C, B and v: A, B, D close up.
       if (rotate(dcq) != qd(B, j + 1) || rotate(qd(B, j + 1)) != d || rotate(ddq) != qd(A, i + 1))
         return fx;
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -447,6 +570,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       const uint32_t t3 = twin(qd(t2 >> 2, (t2 & 3) + 2));
       const uint32_t t4 = twin(qd(t3 >> 2, (t3 & 3) + 2));
       if (twin(qd(t4 >> 2, (t4 & 3) + 2)) != qd(A, i + 3)) return fx;  // a loop of length 4
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[1] = qa.n[(i + 1) & 3];
       hp.c[5] = qa.n[(i + 2) & 3];
@@ -464,6 +588,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::close5: {
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -485,6 +610,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       break;
     }
     case OpKind::pillow: {
+      reset();
       hp.c[0] = qa.n[i];
       hp.c[3] = qa.n[(i + 1) & 3];
       hp.c[2] = qa.n[(i + 2) & 3];
@@ -497,8 +623,11 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp) const {
       return fx;
   }
   fx.refusal = Refusal::ok;
-  effect_of_hex(hp, fx);
-  if (fx.refusal != Refusal::ok) return fx;
+  if (!effect_of_hex(op.kind, hp, fx, mode > 0 ? mode : 0)) {
+    fx.refusal = Refusal::shape;  // not exact (only asked by check_exact, which says false)
+    return fx;
+  }
+  if (fx.refusal != Refusal::ok || mode != kPlanCommit) return fx;
   // Provisional positions of new corners: parallelepiped completion from the corners known.
   for (int c = 0; c < 8; ++c)
     if (!hp.fresh[c]) hp.pos[c] = xyz_[hp.c[c]];
@@ -574,9 +703,7 @@ Refusal Front::check_merges(const NodeId* from, const NodeId* into, int n, const
         e = r.next[side];
       }
     }
-  const auto rec_of = [&](uint32_t dart) {
-    return edge(dart_node(dart), dart_node(qd(dart >> 2, (dart & 3) + 1))).idx();
-  };
+  const auto rec_of = [&](uint32_t dart) { return dart_edge(dart).idx(); };
   for (int a = 0; a < ni; ++a)
     for (int b = 0; b < a; ++b) {
       if (items[a].lo != items[b].lo || items[a].hi != items[b].hi) continue;
@@ -796,8 +923,8 @@ OpEffect Front::plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nf
   fx.refusal = Refusal::ok;
   for (int k = 0; k < fp.npairs; ++k) {
     const uint32_t a = fp.pd[k], b = fp.qd[k];
-    const FrontEdgeId ra = edge(dart_node(a), dart_node(qd(a >> 2, (a & 3) + 1)));
-    const FrontEdgeId rb = edge(dart_node(b), dart_node(qd(b >> 2, (b & 3) + 1)));
+    const FrontEdgeId ra = dart_edge(a);
+    const FrontEdgeId rb = dart_edge(b);
     if (!ra.valid() || !rb.valid()) {
       fx.refusal = Refusal::shape;
       return fx;
@@ -887,7 +1014,7 @@ OpEffect Front::check(Op op) const {
         }
         // Every front edge leaves the front with one more hex: an interior one needs the
         // least interior degree then.
-        const FrontEdgeId e = edge(quads_[FrontQuadId(q)].n[i], quads_[FrontQuadId(q)].n[(i + 1) & 3]);
+        const FrontEdgeId e = dart_edge(qd(q, i));
         if (!e.valid()) {
           fx.refusal = Refusal::shape;
           return fx;
@@ -906,7 +1033,25 @@ OpEffect Front::check(Op op) const {
     return plan_op_fold(op, fp);
   }
   HexPlan hp;
-  return plan_hex(op, hp);
+  return plan_hex(op, hp, kPlanCheck);
+}
+
+bool Front::check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const {
+  const auto exact = [&]() {
+    return fx.refusal == Refusal::ok && fx.degree_error == 0 && fx.overshoot == 0 &&
+           (!no_irregular || fx.irregular == 0);
+  };
+  switch (op.kind) {
+    case OpKind::cross: case OpKind::blind: case OpKind::strip: case OpKind::cap:
+    case OpKind::ring: case OpKind::close5: case OpKind::pillow: {
+      HexPlan hp;
+      fx = plan_hex(op, hp, no_irregular ? 2 : 1);
+      return exact();
+    }
+    default:
+      fx = check(op);
+      return exact();
+  }
 }
 
 // ---- commits ----------------------------------------------------------------------------------
@@ -997,26 +1142,27 @@ void Front::fix_node_dart(NodeId v) {
 
 Status Front::add_node_hex(NodeId v, uint32_t h, Diag& d) {
   uint32_t r;
-  if (!free_hex_refs_.empty()) {
-    r = free_hex_refs_.back();
-    free_hex_refs_.pop_back();
+  if (free_hex_ref_ != kNone) {
+    r = free_hex_ref_;
+    free_hex_ref_ = hex_refs_[r].next;
   } else {
     r = static_cast<uint32_t>(hex_refs_.size());
     if (!hex_refs_.push_back(HexRef{}))
       return d.fail(Status::out_of_memory, "out of memory listing the hexes at node %u", v.idx() + 1);
   }
+  if (nodes_[v].hexes == kNone) nodes_[v].hexes_tail = r;
   hex_refs_[r] = HexRef{h, nodes_[v].hexes};
   nodes_[v].hexes = r;
   return Status::ok;
 }
 
 void Front::release_node_hexes(NodeId v) {
-  for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
-    const uint32_t next = hex_refs_[r].next;
-    (void)free_hex_refs_.push_back(r);
-    r = next;
-  }
-  nodes_[v].hexes = kNone;
+  // The whole list joins the free list at once (through its tail): no walk.
+  FrontNode& fn = nodes_[v];
+  if (fn.hexes == kNone) return;
+  hex_refs_[fn.hexes_tail].next = free_hex_ref_;
+  free_hex_ref_ = fn.hexes;
+  fn.hexes = kNone;
 }
 
 bool Front::share_hex(NodeId u, NodeId v, uint32_t except) const {
@@ -1225,6 +1371,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     }
   }
   for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hp.c[ec(e, 0)], hp.c[ec(e, 1)], d));
+  for (int a = 0; a < nm; ++a) set_dart_edges(made[a]);
   {
     Hex8 hx;
     for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];
@@ -1279,17 +1426,11 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
     e = next;
   }
   nodes_[from].edges = kNone;
-  // Hex lists: from's hexes are now at into.
-  {
-    uint32_t r = nodes_[from].hexes, last = kNone;
-    for (uint32_t g = 0; r != kNone && g < (1u << 20); ++g) {
-      last = r;
-      r = hex_refs_[r].next;
-    }
-    if (last != kNone) {
-      hex_refs_[last].next = nodes_[into].hexes;
-      nodes_[into].hexes = nodes_[from].hexes;
-    }
+  // Hex lists: from's hexes are now at into (from's list first).
+  if (nodes_[from].hexes != kNone) {
+    hex_refs_[nodes_[from].hexes_tail].next = nodes_[into].hexes;
+    if (nodes_[into].hexes == kNone) nodes_[into].hexes_tail = nodes_[from].hexes_tail;
+    nodes_[into].hexes = nodes_[from].hexes;
     nodes_[from].hexes = kNone;
   }
   // Corners: the two fans were joined by the rewiring; rename every corner of the joint fan.
@@ -1305,6 +1446,16 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
       return d.fail(Status::weave_failed, "internal: the fan of node %u does not close",
                     into.idx() + 1);
     nodes_[into].dart = d0;
+    // The darts out of and into the merged node may now have folded records.
+    dd = d0;
+    n = 0;
+    do {
+      FrontQuad& q = quads_[FrontQuadId(dd >> 2)];
+      const uint32_t i = dd & 3, p = (i + 3) & 3;
+      q.edge[i] = edge(q.n[i], q.n[(i + 1) & 3]).idx();
+      q.edge[p] = edge(q.n[p], q.n[i]).idx();
+      dd = rotate(dd);
+    } while (dd != d0 && ++n < kFanBound);
   }
   // A surface node keeps its input position; two interior nodes meet half way.
   if (!(nodes_[into].flags & kNodeSurface)) xyz_[into] = mul(add(xyz_[into], xyz_[from]), 0.5);
@@ -1431,7 +1582,7 @@ Status Front::apply(Op op, Stc* out, Diag& d) {
     return commit_fold(fp, out, d);
   }
   HexPlan hp;
-  const OpEffect fx = plan_hex(op, hp);
+  const OpEffect fx = plan_hex(op, hp, kPlanCommit);
   if (fx.refusal != Refusal::ok)
     return d.fail(Status::weave_failed, "internal: %s at dart %u refused (%s)", op_name(op.kind),
                   op.dart, refusal_name(fx.refusal));
@@ -1520,6 +1671,7 @@ Status Front::layer(Stc* out, Diag& d) {
     FrontQuad& fq = quads_[FrontQuadId(q)];
     for (int i = 0; i < 4; ++i) fq.n[i] = NodeId(copy[fq.n[i].idx()]);
     fq.back = Link::to(half_face(HexId(hex_of_quad[q]), 5));
+    set_dart_edges(q);
   }
   for (uint32_t v = 0; v < copy.size(); ++v) {
     if (copy[v] == kNone) continue;
@@ -1716,8 +1868,19 @@ Status Front::validate(Diag& d) const {
       if (!edge(u, v).valid())
         return d.fail(Status::weave_failed, "front edge %u-%u has no record", u.idx() + 1,
                       v.idx() + 1);
+      if (f.edge[i] != edge(u, v).idx())
+        return d.fail(Status::weave_failed,
+                      "front quad %u edge %d (%u-%u): cached record %u, the edge lists say %u", q,
+                      i, u.idx() + 1, v.idx() + 1, f.edge[i], edge(u, v).idx());
       if (!node_has_corner(u, nodes_[u].dart))
         return d.fail(Status::weave_failed, "node %u on the front has no live dart", u.idx() + 1);
+      if (nodes_[u].hexes != kNone) {
+        uint32_t r = nodes_[u].hexes, g = 0;
+        while (hex_refs_[r].next != kNone && ++g < (1u << 20)) r = hex_refs_[r].next;
+        if (r != nodes_[u].hexes_tail)
+          return d.fail(Status::weave_failed, "node %u: its hex list ends at %u, not at its tail %u",
+                        u.idx() + 1, r, nodes_[u].hexes_tail);
+      }
     }
     // Each front edge in exactly two front quads: the fan of every corner is one cycle
     // containing this corner.

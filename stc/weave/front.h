@@ -22,6 +22,8 @@ constexpr uint32_t kNoDart = 0xffffffffu;
 struct FrontQuad {
   NodeId n[4];
   uint32_t twin[4];
+  uint32_t edge[4];  // edge record of dart i (n[i], n[i+1]), kept by every rewrite: the hot
+                     // checks read it instead of walking a node's edge list
   Link back;      // what the whisker starts from: a surface quad or the side of a hex
   uint8_t alive;
 };
@@ -36,6 +38,7 @@ struct FrontNode {
   uint32_t parent;  // union-find of merged nodes (itself for a representative)
   uint32_t hexes;   // head of the node's list of hexes (kept while the node is on the front)
   uint8_t flags;
+  uint32_t hexes_tail;  // last entry of that list (meaningful while `hexes` is not empty)
 };
 
 enum FrontEdgeFlag : uint8_t {
@@ -154,6 +157,17 @@ class Front {
 
   // Validity and effect of an operation (pure).
   OpEffect check(Op op) const;
+  // Whether an operation is valid and exact: no finished edge off its target degree, no edge
+  // past its target, and (no_irregular) no irregular edge; then fx is check(op). Cheaper than
+  // check() for hex placements that are not exact: their validity is not decided.
+  bool check_exact(Op op, bool no_irregular, OpEffect& fx) const {
+    if (!may_fit(op)) {  // the usual answer, without a call
+      fx = OpEffect{};
+      fx.refusal = Refusal::shape;
+      return false;
+    }
+    return check_exact_planned(op, no_irregular, fx);
+  }
   // Applies a valid operation. out may be null (a search on a copy); otherwise the new hex,
   // links and flags are written to it. Appends every node whose neighbourhood changed to
   // touched() and wedge records to wedges().
@@ -180,6 +194,11 @@ class Front {
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
   // hexes, target of the edge of dart (from the record).
   int remaining(uint32_t dart) const;
+  // The edge record of a live dart (its quad's cached record; a lookup for a dead quad).
+  FrontEdgeId dart_edge(uint32_t dart) const {
+    const FrontQuad& f = quads_[FrontQuadId(dart >> 2)];
+    return f.alive ? FrontEdgeId(f.edge[dart & 3]) : edge(f.n[dart & 3], f.n[(dart + 1) & 3]);
+  }
   // The back of the whisker of a dart's quad.
   Link back(uint32_t dart) const { return quads_[FrontQuadId(dart >> 2)].back; }
   uint32_t first_hex() const { return first_hex_; }
@@ -248,7 +267,33 @@ class Front {
     NodeId from[2], into[2];       // node merges (from merged into into)
     int nmerge;
   };
-  OpEffect plan_hex(Op op, HexPlan& hp) const;
+  // mode: kPlanCommit (the effect and the new corners' positions), kPlanCheck (the effect), or
+  // 1 / 2 (check_exact: given up, refusal shape, once it cannot be exact; see effect_of_hex).
+  static constexpr int kPlanCheck = 0, kPlanCommit = -1;
+  OpEffect plan_hex(Op op, HexPlan& hp, int mode) const;
+  bool check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const;
+  // False when plan_hex would refuse op for its shape at once: a dead dart, or the front
+  // around the dart lacks the valence-3 fans (cross, cap) or the loop of four (ring) it needs.
+  bool may_fit(Op op) const {
+    const uint32_t d = op.dart;
+    if (d == kNoDart || !quad_alive(d >> 2)) return false;
+    const auto at = [](uint32_t q, uint32_t i) { return 4 * q + (i & 3); };
+    switch (op.kind) {
+      case OpKind::cross: return rotate(rotate(rotate(d))) == d;
+      case OpKind::cap: {
+        const uint32_t t = twin(d), bj = at(t >> 2, (t & 3) + 1);
+        return rotate(rotate(d)) == bj && rotate(bj) == d &&
+               rotate(rotate(t)) == at(d >> 2, (d & 3) + 1);
+      }
+      case OpKind::ring: {
+        const uint32_t t2 = twin(at(d >> 2, (d & 3) + 1));
+        const uint32_t t3 = twin(at(t2 >> 2, (t2 & 3) + 2));
+        const uint32_t t4 = twin(at(t3 >> 2, (t3 & 3) + 2));
+        return twin(at(t4 >> 2, (t4 & 3) + 2)) == at(d >> 2, (d & 3) + 3);
+      }
+      default: return true;
+    }
+  }
   OpEffect plan_fold(uint32_t glue_dart, const uint32_t* fold_darts, int nfold,
                      FoldPlan& fp) const;
   // The whiskers a join at `dart` would fold onto themselves (darts at the corner to merge);
@@ -256,7 +301,7 @@ class Front {
   int folded_by_glue(uint32_t dart, uint32_t* wedge_darts, int cap) const;
   OpEffect plan_op_fold(Op op, FoldPlan& fp) const;
   bool is_wedge_hex(uint32_t h) const;
-  void effect_of_hex(const HexPlan& hp, OpEffect& fx) const;
+  bool effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const;
   // except[a]: the hex a merge may fold (a wedge being formed), or kNoDart.
   Refusal check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
                        const uint32_t* qd, int nd, const uint32_t* except = nullptr) const;
@@ -279,6 +324,7 @@ class Front {
   bool faces_coincide(const NodeId* from, const NodeId* into, int n, uint32_t glued_a,
                       uint32_t glued_b) const;
   void fix_node_dart(NodeId v);
+  void set_dart_edges(uint32_t q);  // quad q's cached edge records, from the edge lists
   uint32_t dart_of(uint32_t q, NodeId v) const;  // dart of quad q starting at v, or kNoDart
 
   Alloc* alloc_;
@@ -296,7 +342,7 @@ class Front {
     uint32_t hex, next;
   };
   Vec<HexRef> hex_refs_;
-  Vec<uint32_t> free_hex_refs_;
+  uint32_t free_hex_ref_ = 0xffffffffu;  // free entries of hex_refs_, linked through next
   size_t live_quads_ = 0;
   uint32_t first_hex_ = 0, next_hex_ = 0, first_new_node_ = 0;
   BlockId block_;
