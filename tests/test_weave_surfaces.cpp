@@ -67,10 +67,13 @@ Outcome weave_file(const std::string& path, double max_seconds) {
   return o;
 }
 
+// The weave's own budgets count operations and search states, so the limit only guards against
+// a runaway; it is generous because a loaded machine (ctest -j2 beside the hexcheck survey)
+// once took c3_F12_00000 (4.6 s CPU) past 20 s of wall time.
 double survey_seconds() {
   const char* e = getenv("STC_SURVEY_SECONDS");
 #ifdef NDEBUG
-  return e ? atof(e) : 20.0;
+  return e ? atof(e) : 60.0;
 #else
   return e ? atof(e) : 5.0;
 #endif
@@ -94,11 +97,11 @@ void print(const Outcome& o) {
   fflush(stdout);
 }
 
-void survey(const std::vector<std::string>& files, const char* what) {
+void survey(const std::vector<std::string>& files, const char* what, double seconds) {
   size_t ok = 0, largest = 0;
   std::string largest_name;
   for (const std::string& f : files) {
-    const Outcome o = weave_file(f, survey_seconds());
+    const Outcome o = weave_file(f, seconds);
     print(o);
 #ifdef NDEBUG
     CHECK_MESSAGE(o.status == stc::Status::ok, o.name << ": " << stc::status_name(o.status) << " "
@@ -140,7 +143,7 @@ TEST_CASE("every plantri c3 surface weaves into a validated STC") {
   files.swap(small);
   MESSAGE("debug build: surveying the " << files.size() << " surfaces of up to 12 quads");
 #endif
-  survey(files, "plantri c3");
+  survey(files, "plantri c3", survey_seconds());
 }
 
 // The greedy and the bounded search do not close these fronts yet (see the issue): the test
@@ -155,7 +158,8 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
   MESSAGE("debug build: the gmsh surfaces are surveyed by the Release suite only");
   return;
 #endif
-  survey(files, "gmsh");
+  // 20 s each: four of the six hit it with their fronts growing (the limit is the survey's cost).
+  survey(files, "gmsh", 20.0);
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {
