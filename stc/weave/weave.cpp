@@ -19,6 +19,20 @@
 namespace stc {
 namespace {
 
+// Developer knobs from the environment (STC_WEAVE_TRACE: log searches, closings and ways to
+// stderr; STC_WEAVE_VALIDATE_SEARCH: validate every search state; STC_WEAVE_DUPS: report
+// duplicate faces after each planned step; STC_WEAVE_STOP_STUCK: stop at the first stuck
+// front), read once per process rather than on every step.
+struct Knobs {
+  bool trace, validate_search, dups, stop_stuck;
+};
+const Knobs& knobs() {
+  static const Knobs k{getenv("STC_WEAVE_TRACE") != nullptr,
+                       getenv("STC_WEAVE_VALIDATE_SEARCH") != nullptr,
+                       getenv("STC_WEAVE_DUPS") != nullptr, getenv("STC_WEAVE_STOP_STUCK") != nullptr};
+  return k;
+}
+
 constexpr int kBuckets = 64;
 // A stuck front larger than this that the search does not close is stepped to the smallest
 // front the search reached, and searched again from there.
@@ -403,7 +417,7 @@ class FrontSearch {
           continue;
         }
         child_.touched().clear();
-        if (getenv("STC_WEAVE_VALIDATE_SEARCH") && child_.validate(d) != Status::ok) {
+        if (knobs().validate_search && child_.validate(d) != Status::ok) {
           fprintf(stderr, "search: %s at dart %u broke the front: %s\n", op_name(op.kind), op.dart,
                   d.message());
           for (uint32_t q = 0; q < cur_.num_quad_slots(); ++q)
@@ -447,7 +461,7 @@ class FrontSearch {
     int rank = 0;
     *stop = true;
     if (judge.rate) STC_TRY(judge.rate(judge.user, cand_, &rank, stop));
-    if (getenv("STC_WEAVE_TRACE") && judge.rate)
+    if (knobs().trace && judge.rate)
       fprintf(stderr, "closing after %zu states: rank %d\n", *expanded_, rank);
     if (!*found) {
       const uint64_t more = uint64_t(judge.more_factor) * *expanded_ + judge.more_states;
@@ -751,7 +765,7 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
     STC_TRY(search_.run(front_, lim, plan_, &again, &expanded2, d_));
     rep_.searches++;
     rep_.search_states += expanded2;
-    if (getenv("STC_WEAVE_TRACE"))
+    if (knobs().trace)
       fprintf(stderr, "search again (wedge cost %g): %s after %zu states (rank %d)\n",
               double(kRetryWedgeCost), again ? "found" : "not found", expanded2, search_.best_rank);
     if (!again || search_.best_rank >= 3) {
@@ -760,7 +774,7 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
     }
     if (search_.timed_out && !again) return time_limit();
   }
-  if (getenv("STC_WEAVE_TRACE")) {
+  if (knobs().trace) {
     fprintf(stderr, "search (wedges %d, lazy %d) front %zu: %s after %zu states, %.2f s:", wedges,
             int(lim.lazy), front_.num_front_quads(), *found ? "found" : "not found", expanded,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count());
@@ -854,7 +868,7 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
   }
   if (st == Status::out_of_memory)
     return d_.fail(st, "out of memory testing a closing: %s", d.message());
-  if (getenv("STC_WEAVE_TRACE"))
+  if (knobs().trace)
     fprintf(stderr, "closing of volume %u with %zu wedges (%.3f s): %s%s\n", cur_comp_ + 1,
             closed->wedges().size(), elapsed(t_trial),
             st == Status::ok ? "resolves" : "does not resolve: ",
@@ -1046,7 +1060,7 @@ Status Weaver::weave_volume(uint32_t c) {
         kept = rank;
         kept_states = rep_.search_states - states0;
       }
-      if (getenv("STC_WEAVE_TRACE"))
+      if (knobs().trace)
         fprintf(stderr, "volume %u, way %d closed with rank %d: trying the next way\n", c + 1, t,
                 rank);
     } else {
@@ -1059,7 +1073,7 @@ Status Weaver::weave_volume(uint32_t c) {
         break;
       }
       if (kept < 0 && (last || st != Status::weave_failed)) return st;
-      if (getenv("STC_WEAVE_TRACE"))
+      if (knobs().trace)
         fprintf(stderr, "volume %u, way %d failed after %llu operations: %s\n", c + 1, t,
                 (unsigned long long)(steps_ - s0), d_.message());
       d_.clear();
@@ -1091,7 +1105,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     if (found)
       for (const Op& o : plan_) {
         STC_TRY(step(o));
-        if (getenv("STC_WEAVE_DUPS") && front_.debug_duplicate_face() >= 0)
+        if (knobs().dups && front_.debug_duplicate_face() >= 0)
           fprintf(stderr, "duplicate face after %s at dart %u\n", op_name(o.kind), o.dart);
       }
     if (found && opt_.resolve && front_.num_front_quads() == 0) {
@@ -1131,7 +1145,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       }
       if (!queue_.set(v, cnd.score, cnd.op)) return d_.fail(Status::out_of_memory, "out of memory");
     }
-    if (!have && getenv("STC_WEAVE_STOP_STUCK")) {
+    if (!have && knobs().stop_stuck) {
       fprintf(stderr, "stuck: %zu front quads, %zu hexes\n", front_.num_front_quads(), out_.hex_nodes.size());
       return stuck_failure(c);
     }
@@ -1153,7 +1167,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       if (found || partial) {
         // A closing, or the way to the smallest front the search saw: search again from there.
         if (partial) ++searches_left;
-        if (getenv("STC_WEAVE_TRACE") && partial)
+        if (knobs().trace && partial)
           fprintf(stderr, "partial: %zu ops from front %zu\n", plan_.size(), front_.num_front_quads());
         for (const Op& o : plan_) STC_TRY(step(o));
         if (found && opt_.resolve && front_.num_front_quads() == 0)
@@ -1189,7 +1203,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       op = best.op;
     }
     STC_TRY(step(op));
-    if (getenv("STC_WEAVE_TRACE") && steps_ % 1000 == 0)
+    if (knobs().trace && steps_ % 1000 == 0)
     {
       fprintf(stderr, "step %llu: front %zu hexes %zu last %s:", (unsigned long long)steps_, front_.num_front_quads(), out_.hex_nodes.size(), op_name(op.kind));
       for (int k = 1; k < kOpKinds; ++k)
