@@ -74,7 +74,12 @@ typedef struct stc_weave_report {
  * nodes follow) with its STC, and *report (optional) is filled. Surface errors: open or
  * non-manifold surfaces, inconsistent or inward orientation, duplicate or degenerate quads,
  * an odd quad count (STC_ERROR_ODD_QUAD_COUNT), nested shells (STC_ERROR_UNSUPPORTED); weaving
- * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current. */
+ * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current.
+ * Unless options->resolve is STC_RESOLVE_NONE, every closing of a volume that forms wedges is
+ * first resolved on a copy, and the weave keeps searching (within budgets that count work, not
+ * time) while the wedges do not resolve; then the wedges of the closing kept are resolved. When
+ * the boundary changes, its input nodes keep their input coordinates and its new nodes are put
+ * on the input surface. */
 stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_weave_report* report);
 
 /* Writes the boundary quads of the current hex mesh's STC (after stc_weave: the surface as wedge
