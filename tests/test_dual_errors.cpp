@@ -298,3 +298,17 @@ TEST_CASE("random corruption never crashes the builder or the validator") {
   }
   CHECK(failures > 250);  // nearly every corruption is caught
 }
+
+TEST_CASE("Vec::push_back of one of its own elements survives the growth it causes") {
+  // The weave-invariants test once appended s.hex_block[first] to s.hex_block at full capacity:
+  // the reference pointed into the block that reserve() freed (ASan: heap-use-after-free).
+  Vec<uint64_t> v;
+  for (uint64_t i = 0; i < 8; ++i) REQUIRE(v.push_back(i * 1000003));
+  for (int round = 0; round < 6; ++round) {
+    const size_t n = v.size();
+    for (size_t k = 0; k < n; ++k) REQUIRE(v.push_back(v[k]));  // grows at least once
+    for (size_t k = 0; k < n; ++k) CHECK(v[n + k] == v[k]);
+  }
+  CHECK(v.size() == 8 * 64);
+  CHECK(v[511] == 7 * 1000003);
+}

@@ -66,8 +66,10 @@ class Vec {
     return resize(n, fill);
   }
   [[nodiscard]] bool push_back(const T& v) {
+    // v may be an element of this array (v.push_back(v[0])): copied before a growth frees it.
+    const T keep = v;
     if (n_ == cap_ && !reserve(cap_ < 8 ? 8 : cap_ + cap_ / 2)) return false;
-    p_[n_++] = v;
+    p_[n_++] = keep;
     return true;
   }
   [[nodiscard]] bool append(const T* v, size_t count) {
