@@ -362,7 +362,7 @@ struct Smoother {
   // over the free nodes whose patch has a corner determinant below beta; returns the largest
   // relative move. det_c(x) = det_c(0) + b_c . x exactly, so each node is a small convex problem:
   // up to 8 safeguarded Newton steps, each at most one edge length.
-  double untangle_sweep(double beta, size_t* moves, size_t* visits) {
+  double untangle_sweep(double beta, size_t* moves) {
     double worst = 0;
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     const double mu2 = beta * beta;
@@ -373,7 +373,6 @@ struct Smoother {
       gather(v, L);
       const size_t nt = tets.size();
       if (!(min_det_at_origin(tets.data(), nt) < beta)) continue;
-      ++*visits;
       dets.clear();
       for (size_t t = 0; t < nt; ++t) {
         const Tet& T = tets[t];
@@ -614,12 +613,10 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     }
   }
   r.laplacian_seconds = seconds_since(tl);
-  QualityStats q;
   if (r.laplacian_iterations) {
+    QualityStats q;
     mesh_quality(m, q);
     if (!consider(1, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
-  } else {
-    q = r.before;
   }
 
   Vec<uint8_t> active(m.xyz.raw().alloc());
@@ -656,14 +653,13 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   if (o.untangle_iterations && r.free_nodes && best_inverted) {
     const Clock::time_point tu = Clock::now();
     if (!best_is_current) (void)m.xyz.copy_from(best);  // same size: no allocation
-    QualityStats q2 = best_kept == 3 ? r.after : QualityStats();
-    if (best_kept != 3) mesh_quality(m, q2);
-    size_t untangle_visits = 0;
-    for (uint32_t it = 0; it < o.untangle_iterations && q2.inverted; ++it) {
+    QualityStats q;
+    q.inverted = best_inverted;  // of the state the sweeps start from
+    for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
       ++r.untangle_iterations;
-      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves, &untangle_visits);
-      mesh_quality(m, q2);
-      if (!consider(2, q2)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves);
+      mesh_quality(m, q);
+      if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
       if (moved <= o.tolerance) break;
     }
     r.untangle_seconds = seconds_since(tu);
@@ -676,8 +672,11 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
         return d.fail(Status::out_of_memory, "out of memory for node positions");
     }
   }
-  if (!best_is_current) (void)m.xyz.copy_from(best);
-  mesh_quality(m, r.after);
+  // r.after measured the last state considered; the best is that one or an earlier one.
+  if (!best_is_current) {
+    (void)m.xyz.copy_from(best);
+    mesh_quality(m, r.after);
+  }
   r.kept = best_kept;
   r.min_sj_after = r.after.min;
   r.inverted_after = r.after.inverted;

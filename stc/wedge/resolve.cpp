@@ -157,11 +157,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   STC_TRY(original.save(s, d));
   Vec<KeyedQuad> input(s.alloc()), output(s.alloc());
   STC_TRY(sorted_quads(s, input, d));
-  // The input surface as it was, for placing the nodes of a changed boundary on it.
-  IdVec<NodeId, Vec3> input_xyz(s.alloc());
-  IdVec<QuadId, Quad4> input_quads(s.alloc());
-  if (!input_xyz.copy_from(s.node_xyz) || !input_quads.copy_from(s.quad_nodes))
-    return d.fail(Status::out_of_memory, "out of memory copying the input surface");
+  // The input surface, for placing the nodes of a changed boundary on it: the snapshot's.
   const uint32_t input_nodes = static_cast<uint32_t>(s.node_xyz.size());
   Counter counter;
   counter.host = &o.wedge;
@@ -263,7 +259,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       if ((s.hex_flags[h] & kHexAlive) && !live.push_back(s.hex_nodes[h]))
         return fail_restored(d.fail(Status::out_of_memory, "out of memory listing hexes"));
     const Status st = geom::place_on_input_surface(s.node_xyz, s.quad_nodes, &live, input_nodes,
-                                                   input_xyz, input_quads,
+                                                   original.node_xyz(), original.quad_nodes(),
                                                    geom::SurfacePlaceOptions(), pr, d);
     if (st != Status::ok) return fail_restored(st);
     r.surface_nodes_restored = pr.restored;

@@ -81,6 +81,9 @@ class StcSnapshot {
   [[nodiscard]] Status restore(Stc& s, Diag& d) const;
   // True when the core of s equals the saved one (for tests of "nothing changed").
   bool same_as(const Stc& s) const;
+  // The saved node positions and surface quads.
+  const IdVec<NodeId, Vec3>& node_xyz() const { return xyz_; }
+  const IdVec<QuadId, Quad4>& quad_nodes() const { return quads_; }
 
  private:
   IdVec<NodeId, Vec3> xyz_;
