@@ -42,6 +42,27 @@ bool same_hexes(const stc::Stc& a, const stc::Stc& b) {
   return true;
 }
 
+// The weave without closing tests (its first closing), whose wedges do not resolve.
+void weave_unresolvable_first(const stc::Mesh& m, const stc::ResolveOptions& ro, stc::Stc& s0,
+                              stc::WeaveReport& r0) {
+  stc::Diag d;
+  stc::WeaveOptions plain;
+  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+  stc::ResolutionReport rr0;
+  CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);  // s0 is left as it was
+}
+
+// Resolves the wedges of s: the result must be a valid hex mesh.
+void resolve_to_valid_mesh(stc::Stc& s, const stc::ResolveOptions& ro, stc::ResolutionReport& rr) {
+  stc::Diag d;
+  REQUIRE_MESSAGE(stc::resolve_wedges(s, ro, rr, d) == stc::Status::ok, d.message());
+  stc::Mesh hm;
+  REQUIRE(stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok);
+  stc::geom::MeshCheckReport mc;
+  REQUIRE(stc::geom::check_hex_mesh(hm, nullptr, mc, d) == stc::Status::ok);
+  CHECK_MESSAGE(mc.valid, mc.message);
+}
+
 }  // namespace
 
 TEST_CASE("a plantri surface whose first closing does not resolve weaves into one that does") {
@@ -54,15 +75,11 @@ TEST_CASE("a plantri surface whose first closing does not resolve weaves into on
   stc::Diag d;
 
   // Without the option: the first closing (2 wedges), whose resolution fails.
-  stc::WeaveOptions plain;
   stc::Stc s0;
   stc::WeaveReport r0;
-  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
+  weave_unresolvable_first(m, ro, s0, r0);
   CHECK(r0.wedges == 2);
   CHECK(r0.closings_tested == 0);
-  stc::ResolutionReport rr0;
-  CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);
-  d.clear();
 
   // With it: another closing with 2 wedges, which resolve (the surface changes).
   stc::WeaveOptions opt;
@@ -77,17 +94,12 @@ TEST_CASE("a plantri surface whose first closing does not resolve weaves into on
   CHECK(r.closing_kinds[0] + r.closing_kinds[1] + r.closing_kinds[3] == 0);
   CHECK_FALSE(same_hexes(s0, s));
   stc::ResolutionReport rr;
-  REQUIRE_MESSAGE(stc::resolve_wedges(s, ro, rr, d) == stc::Status::ok, d.message());
+  resolve_to_valid_mesh(s, ro, rr);
   CHECK(rr.wedges == 2);
   CHECK(rr.collapsed + rr.driven + rr.met == 2);
   CHECK_FALSE(rr.changes.empty());
   CHECK(stc::count_live_hexes(s) == 4);
   CHECK(stc::check_stc(s, stc::kCheckStrict, d) == stc::Status::ok);
-  stc::Mesh hm;
-  REQUIRE(stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok);
-  stc::geom::MeshCheckReport mc;
-  REQUIRE(stc::geom::check_hex_mesh(hm, nullptr, mc, d) == stc::Status::ok);
-  CHECK_MESSAGE(mc.valid, mc.message);
 
   // Deterministic: the same closing again, bit for bit, with the same trials.
   stc::Stc s2;
@@ -113,13 +125,9 @@ TEST_CASE("a surface whose closings at the usual wedge price do not resolve: sea
   }
   const stc::ResolveOptions ro = host_resolve();
   stc::Diag d;
-  stc::WeaveOptions plain;
   stc::Stc s0;
   stc::WeaveReport r0;
-  REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
-  stc::ResolutionReport rr0;
-  CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);
-  d.clear();
+  weave_unresolvable_first(m, ro, s0, r0);
   stc::WeaveOptions opt;
   opt.resolve = &ro;
   stc::Stc s;
@@ -129,14 +137,9 @@ TEST_CASE("a surface whose closings at the usual wedge price do not resolve: sea
   CHECK(r.closing_kinds[2] == 1);
   CHECK(r.closings_tested > r.closings_resolved);
   stc::ResolutionReport rr;
-  REQUIRE_MESSAGE(stc::resolve_wedges(s, ro, rr, d) == stc::Status::ok, d.message());
+  resolve_to_valid_mesh(s, ro, rr);
   CHECK(rr.collapsed + rr.driven + rr.met == 4);
   CHECK(stc::count_live_hexes(s) == 5);
-  stc::Mesh hm;
-  REQUIRE(stc::stc_to_mesh(s, nullptr, hm, d) == stc::Status::ok);
-  stc::geom::MeshCheckReport mc;
-  REQUIRE(stc::geom::check_hex_mesh(hm, nullptr, mc, d) == stc::Status::ok);
-  CHECK_MESSAGE(mc.valid, mc.message);
 }
 
 TEST_CASE("with no resolvable closing in budget the weave keeps its first closing") {
