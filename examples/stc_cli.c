@@ -456,9 +456,10 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     printf("}");
     if (smooth)
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "
-             "\"iterations\": %u, \"untangle_iterations\": %u, \"kept\": \"%s\", \"seconds\": %.6f}",
+             "\"iterations\": %u, \"untangle_iterations\": %u, \"kept\": \"%s\", "
+             "\"slide_nodes\": %zu, \"seconds\": %.6f}",
              sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations,
-             sr.untangle_iterations, kept_name(sr.kept), sr.seconds);
+             sr.untangle_iterations, kept_name(sr.kept), sr.slide_nodes, sr.seconds);
     printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     printf(", \"mesh_valid\": %s, \"boundary_equals_surface\": %s, \"check\": ",
            mc.valid ? "true" : "false",

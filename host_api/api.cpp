@@ -8,6 +8,7 @@
 
 #include <pthread.h>
 
+#include <algorithm>
 #include <new>
 #include <time.h>
 
@@ -69,6 +70,9 @@ struct stc_context {
   stc_status last = STC_OK;
   stc::Mesh* mesh = nullptr;  // current mesh, or null
   stc::Stc* dual = nullptr;   // STC of the current hex mesh, or null
+  // The input surface of the current mesh when stc_weave changed its boundary (wedges resolved
+  // at the surface), for stc_smooth to slide the new boundary nodes on; null otherwise.
+  stc::Mesh* input_surface = nullptr;
   char check_message[512] = {};  // stc_mesh_check.message of the last check
 };
 
@@ -114,6 +118,8 @@ stc_status fail(stc_context* ctx, Status s, const char* msg) {
 void adopt(stc_context* ctx, stc::Mesh* m, stc::Stc* s) {
   destroy(ctx->alloc, ctx->dual);
   destroy(ctx->alloc, ctx->mesh);
+  destroy(ctx->alloc, ctx->input_surface);
+  ctx->input_surface = nullptr;
   ctx->mesh = m;
   ctx->dual = s;
 }
@@ -720,6 +726,25 @@ stc_status stc_check_mesh_file(stc_context* ctx, const char* mesh_path, const ch
   return finish(ctx, Status::ok);
 }
 
+// Boundary nodes (fixed == 1) whose coordinates are no input node's slide (fixed = 2): the
+// new nodes of a boundary that wedge resolution changed, which resolution placed on the input
+// surface; input nodes are at their input coordinates exactly.
+static Status mark_sliding(const stc::Mesh& m, const stc::Mesh& input, stc::Vec<uint8_t>& fixed,
+                           stc::Diag& d) {
+  stc::Vec<stc::Vec3> pts(m.xyz.raw().alloc());
+  if (!pts.reserve(input.xyz.size()))
+    return d.fail(Status::out_of_memory, "out of memory for %zu input positions", input.xyz.size());
+  const auto less = [](const stc::Vec3& a, const stc::Vec3& b) {
+    return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));
+  };
+  for (stc::NodeId v : input.xyz.ids()) (void)pts.push_back(input.xyz[v]);
+  std::sort(pts.begin(), pts.end(), less);
+  for (stc::NodeId v : m.xyz.ids())
+    if (fixed[v.idx()] == 1 && !std::binary_search(pts.begin(), pts.end(), m.xyz[v], less))
+      fixed[v.idx()] = 2;
+  return Status::ok;
+}
+
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report) {
   if (!ctx) return STC_ERROR_INVALID_ARGUMENT;
   begin(ctx);
@@ -742,7 +767,14 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   stc::Vec<uint8_t> fixed(ctx->alloc);
   stc::geom::SmoothReport r;
   Status st = m->copy_from(*ctx->mesh, ctx->diag);
+  stc::geom::SurfaceProjector input_surface(ctx->alloc);
   if (st == Status::ok) st = stc::geom::boundary_node_mask(*m, fixed, ctx->diag);
+  if (st == Status::ok && ctx->input_surface) {
+    st = mark_sliding(*m, *ctx->input_surface, fixed, ctx->diag);
+    if (st == Status::ok)
+      st = input_surface.build(ctx->input_surface->xyz, ctx->input_surface->quads, ctx->diag);
+    so.slide_surface = &input_surface;
+  }
   if (st == Status::ok) st = stc::geom::smooth_mesh(*m, fixed, so, r, ctx->diag);
   if (st != Status::ok) {
     destroy(ctx->alloc, m);
@@ -771,6 +803,8 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
       report->untangle_iterations = r.untangle_iterations;
       report->kept = r.kept;
     }
+    if (size >= offsetof(stc_smooth_report, slide_nodes) + sizeof report->slide_nodes)
+      report->slide_nodes = r.slide_nodes;
   }
   return finish(ctx, Status::ok);
 }
@@ -1065,7 +1099,14 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     destroy(ctx->alloc, m);
     return finish(ctx, st);
   }
+  // A changed boundary keeps the input surface: stc_smooth slides the new nodes on it.
+  stc::Mesh* input = nullptr;
+  if (!rr.changes.empty()) {
+    input = ctx->mesh;
+    ctx->mesh = nullptr;
+  }
   adopt(ctx, m, woven);
+  ctx->input_surface = input;
   if (report) {
     const size_t size = report->struct_size < sizeof *report ? report->struct_size : sizeof *report;
     stc_weave_report r;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "stc/geom/surface_place.h"
+#include "stc/io/surface_io.h"
 #include "stc/stc.h"
 #include "tests/support/box.h"
 
@@ -328,6 +330,106 @@ TEST_CASE("stc_smooth: report sizes, the best state kept, errors leave the mesh 
   CHECK(stc_smooth(ctx, &bad, &r) == STC_ERROR_INVALID_ARGUMENT);
   REQUIRE(stc_get_nodes(ctx, xyz.data(), info.nodes, &count) == STC_OK);
   CHECK(memcmp(xyz.data(), xyz0.data(), xyz.size() * sizeof(double)) == 0);
+  stc_context_destroy(ctx2);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("stc_smooth after a weave that changed the surface slides the new boundary nodes on it") {
+  // c3_F14_00018 weaves with two wedges, resolved by changing the surface: its new boundary
+  // nodes slide on the input surface (input nodes stay exactly), against the same mesh read
+  // back from Exodus, where no input surface is known and the whole boundary stays put.
+  const char* f = STC_SHARED_DIR "/surfaces/plantri/c3_F14_00018.obj";
+  FILE* probe = fopen(f, "r");
+  if (!probe) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  fclose(probe);
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE(stc_read_mesh(ctx, f, STC_FORMAT_AUTO) == STC_OK);
+  stc_weave_report wr;
+  memset(&wr, 0, sizeof wr);
+  wr.struct_size = sizeof wr;
+  REQUIRE_MESSAGE(stc_weave(ctx, nullptr, &wr) == STC_OK, stc_errmsg(ctx));
+  REQUIRE(wr.surface_changed == 1);
+  const std::string exo = std::string(STC_BINARY_DIR) + "/slide_test.exo";
+  remove(exo.c_str());
+  REQUIRE(stc_write_exodus(ctx, exo.c_str(), nullptr) == STC_OK);
+  // The boundary as stc_write_boundary_obj writes it, before and after smoothing (the same
+  // node ids: all of the STC's nodes are written).
+  const std::string obj = std::string(STC_BINARY_DIR) + "/slide_test_surface.obj";
+  const auto boundary_now = [&](stc::Mesh& out) {
+    stc::Diag dd;
+    REQUIRE(stc_write_boundary_obj(ctx, obj.c_str(), 1) == STC_OK);
+    REQUIRE(stc::read_obj(obj.c_str(), out, dd) == stc::Status::ok);
+  };
+  stc::Mesh before;
+  boundary_now(before);
+
+  stc_smooth_report slid;
+  memset(&slid, 0, sizeof slid);
+  slid.struct_size = sizeof slid;
+  REQUIRE(stc_smooth(ctx, nullptr, &slid) == STC_OK);
+  stc_context* ctx2 = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx2) == STC_OK);
+  REQUIRE(stc_read_mesh(ctx2, exo.c_str(), STC_FORMAT_AUTO) == STC_OK);
+  stc_smooth_report held;
+  memset(&held, 0, sizeof held);
+  held.struct_size = sizeof held;
+  REQUIRE(stc_smooth(ctx2, nullptr, &held) == STC_OK);
+  MESSAGE("boundary held: " << held.inverted_after << " inverted, min " << held.min_scaled_jacobian_after
+          << "; sliding " << slid.slide_nodes << " nodes: " << slid.inverted_after
+          << " inverted, min " << slid.min_scaled_jacobian_after);
+  CHECK(held.slide_nodes == 0);
+  CHECK(slid.slide_nodes > 0);
+  CHECK(slid.inverted_after <= held.inverted_after);
+  CHECK((slid.inverted_after < held.inverted_after ||
+         slid.min_scaled_jacobian_after >= held.min_scaled_jacobian_after));
+
+  // Every boundary node is on the input surface; those at input coordinates before are still.
+  stc::Mesh in;
+  stc::Diag d;
+  REQUIRE(stc::read_obj(f, in, d) == stc::Status::ok);
+  stc::geom::SurfaceProjector surf;
+  REQUIRE(surf.build(in.xyz, in.quads, d) == stc::Status::ok);
+  stc::Mesh after;
+  boundary_now(after);
+  REQUIRE(after.xyz.size() == before.xyz.size());
+  std::vector<char> boundary(after.xyz.size(), 0);
+  for (stc::QuadId q : after.quads.ids())
+    for (int i = 0; i < 4; ++i) boundary[after.quads[q].n[i].idx()] = 1;
+  size_t moved = 0, kept = 0;
+  for (stc::NodeId v : after.xyz.ids()) {
+    if (!boundary[v.idx()]) continue;
+    const stc::Vec3 p = after.xyz[v], b0 = before.xyz[v];
+    const stc::Vec3 q = surf.project(p);
+    CHECK(std::sqrt((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) + (q.z - p.z) * (q.z - p.z)) <= 1e-9);
+    bool was_input = false;
+    for (stc::NodeId u : in.xyz.ids())
+      was_input |= b0.x == in.xyz[u].x && b0.y == in.xyz[u].y && b0.z == in.xyz[u].z;
+    const bool same = memcmp(&p, &b0, sizeof p) == 0;
+    if (was_input) {
+      CHECK(same);
+      ++kept;
+    } else {
+      moved += !same;
+    }
+  }
+  MESSAGE(kept << " input nodes kept exactly, " << moved << " new boundary nodes moved");
+  CHECK(kept > 0);
+  CHECK(moved > 0);
+  // The smoothed mesh is still bounded by its (slid) boundary.
+  remove(exo.c_str());
+  REQUIRE(stc_write_exodus(ctx, exo.c_str(), nullptr) == STC_OK);
+  REQUIRE(stc_write_boundary_obj(ctx, obj.c_str(), 1) == STC_OK);
+  stc_mesh_check mc;
+  memset(&mc, 0, sizeof mc);
+  mc.struct_size = sizeof mc;
+  REQUIRE(stc_check_mesh_file(ctx, exo.c_str(), obj.c_str(), &mc) == STC_OK);
+  CHECK_MESSAGE(mc.valid == 1, mc.message);
+  remove(exo.c_str());
+  remove(obj.c_str());
   stc_context_destroy(ctx2);
   stc_context_destroy(ctx);
 }

@@ -484,3 +484,59 @@ TEST_CASE("input errors") {
     CHECK(m.xyz[NodeId(13)].x == 1.3);
   }
 }
+
+TEST_CASE("boundary nodes marked 2 slide on the given surface and untangle what fixing them cannot") {
+  // A 4^3 box whose top-face node (1,1,4) was pushed along the face past its neighbour at
+  // (2,1,4): the hexes under it fold. Kept fixed, the node keeps them folded whatever the
+  // interior does; sliding on the top face, it goes back between its neighbours, on the face.
+  Mesh start;
+  make_box(start, 4);
+  const NodeId moved(uint32_t(1 + 5 * (1 + 5 * 4)));
+  REQUIRE(start.xyz[moved].z == 4.0);
+  start.xyz[moved].x = 2.6;
+  Vec<uint8_t> fixed = boundary_fixed(start);
+  Mesh top;
+  REQUIRE(top.xyz.push_back(Vec3{0, 0, 4}));
+  REQUIRE(top.xyz.push_back(Vec3{4, 0, 4}));
+  REQUIRE(top.xyz.push_back(Vec3{4, 4, 4}));
+  REQUIRE(top.xyz.push_back(Vec3{0, 4, 4}));
+  REQUIRE(top.quads.push_back(Quad4{{NodeId(0u), NodeId(1u), NodeId(2u), NodeId(3u)}}));
+  SurfaceProjector surf;
+  Diag d;
+  REQUIRE(surf.build(top.xyz, top.quads, d) == Status::ok);
+
+  Mesh m;
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  SmoothOptions o;
+  o.laplacian_iterations = 20;
+  const SmoothReport held = smooth(m, fixed, o);
+  MESSAGE("node fixed: " << figures(held));
+  CHECK(held.inverted_before > 0);
+  CHECK(held.inverted_after > 0);
+  CHECK(held.slide_nodes == 0);
+
+  fixed[moved.idx()] = 2;
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  const SmoothReport none = smooth(m, fixed, o);  // no surface given: 2 is fixed too
+  CHECK(none.slide_nodes == 0);
+  CHECK(none.inverted_after == held.inverted_after);
+  CHECK(memcmp(&m.xyz[moved], &start.xyz[moved], sizeof(Vec3)) == 0);
+
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  o.slide_surface = &surf;
+  const SmoothReport r = smooth(m, fixed, o);
+  MESSAGE("node sliding: " << figures(r) << ", " << r.slide_moves << " sliding moves, node at ("
+          << m.xyz[moved].x << ", " << m.xyz[moved].y << ", " << m.xyz[moved].z << ")");
+  CHECK(r.slide_nodes == 1);
+  CHECK(r.slide_moves > 0);
+  CHECK(r.inverted_after == 0);
+  CHECK(r.min_sj_after > 0.5);
+  CHECK(m.xyz[moved].z == 4.0);  // on the face exactly
+  CHECK(m.xyz[moved].x > 0.0);
+  CHECK(m.xyz[moved].x < 2.0);
+  CHECK(m.xyz[moved].y > 0.0);
+  CHECK(m.xyz[moved].y < 2.0);
+  // The other boundary nodes did not move.
+  for (NodeId n : m.xyz.ids())
+    if (fixed[n.idx()] == 1) CHECK(memcmp(&m.xyz[n], &start.xyz[n], sizeof(Vec3)) == 0);
+}

@@ -235,7 +235,36 @@ struct Smoother {
     make_affected(aff);
   }
 
-  bool free_node(uint32_t v) const { return !fixed[v] && start[v + 1] > start[v]; }
+  bool sliding(uint32_t v) const { return fixed[v] == 2 && o.slide_surface; }
+  bool free_node(uint32_t v) const {
+    return (!fixed[v] || sliding(v)) && start[v + 1] > start[v];
+  }
+
+  // The unit normal of the slide surface at v (v is on it).
+  Vec3 slide_normal(uint32_t v) const {
+    Vec3 n;
+    (void)o.slide_surface->project(m.xyz[NodeId(v)], &n);
+    return n;
+  }
+  static void tangential(const Vec3& n, double* x) {
+    const double t = x[0] * n.x + x[1] * n.y + x[2] * n.z;
+    x[0] -= t * n.x;
+    x[1] -= t * n.y;
+    x[2] -= t * n.z;
+  }
+  // The move x (in units of L) of a sliding node v, projected back onto the surface. False when
+  // the projection lands within a twentieth of L of a surface quad's corner: the corners are
+  // the input nodes, and a node on top of one is a degenerate mesh the objective may not see.
+  bool onto_surface(uint32_t v, double L, double* x) const {
+    const Vec3& p = m.xyz[NodeId(v)];
+    double corner = 0;
+    const Vec3 q =
+        o.slide_surface->project(Vec3{p.x + L * x[0], p.y + L * x[1], p.z + L * x[2]}, nullptr, &corner);
+    x[0] = (q.x - p.x) / L;
+    x[1] = (q.y - p.y) / L;
+    x[2] = (q.z - p.z) / L;
+    return corner > 0.05 * L;
+  }
 
   Status build(Diag& d) {
     const size_t nn = m.xyz.size();
@@ -324,7 +353,7 @@ struct Smoother {
     double worst = 0;
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     for (uint32_t v = 0; v < nn; ++v) {
-      if (!free_node(v)) continue;
+      if (!free_node(v) || sliding(v)) continue;  // sliding nodes: placed on their surface
       nbrs.clear();
       for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
         const uint32_t h = corners[k] / 8, j = corners[k] % 8;
@@ -362,7 +391,7 @@ struct Smoother {
   // over the free nodes whose patch has a corner determinant below beta; returns the largest
   // relative move. det_c(x) = det_c(0) + b_c . x exactly, so each node is a small convex problem:
   // up to 8 safeguarded Newton steps, each at most one edge length.
-  double untangle_sweep(double beta, size_t* moves) {
+  double untangle_sweep(double beta, size_t* moves, size_t* slide_moves) {
     double worst = 0;
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     const double mu2 = beta * beta;
@@ -403,6 +432,9 @@ struct Smoother {
       };
       double x[3] = {0, 0, 0};
       double f = value(x);
+      const double f0 = f;
+      const bool slides = sliding(v);
+      const Vec3 nrm = slides ? slide_normal(v) : Vec3{0, 0, 0};
       for (int step = 0; step < 8 && min_det(x) < beta; ++step) {
         double g[3] = {0, 0, 0}, h[6] = {0, 0, 0, 0, 0, 0};
         for (const Affine& a : dets) {
@@ -415,10 +447,12 @@ struct Smoother {
             for (int l = k; l < 3; ++l, ++hi) h[hi] += p2 * a.b[k] * a.b[l];
           }
         }
+        if (slides) tangential(nrm, g);
         const double gn = std::sqrt(dot(g, g));
         if (!(gn > 1e-12)) break;
         double dir[3];
         newton_direction(h, g, dir);
+        if (slides) tangential(nrm, dir);
         double slope = dot(g, dir);
         if (!(slope < 0)) {
           for (int k = 0; k < 3; ++k) dir[k] = -g[k] / gn;
@@ -444,10 +478,25 @@ struct Smoother {
         for (int k = 0; k < 3; ++k) x[k] = y[k];
         if (moved < 1e-6) break;
       }
+      if (slides) {
+        // Back onto the surface; shorter moves while the projected one gains nothing.
+        bool ok = false;
+        for (int k = 0; k < 10 && !ok; ++k) {
+          double y[3] = {x[0], x[1], x[2]};
+          if (onto_surface(v, L, y) && value(y) < f0) {
+            for (int i = 0; i < 3; ++i) x[i] = y[i];
+            ok = true;
+          } else {
+            for (int i = 0; i < 3; ++i) x[i] *= 0.5;
+          }
+        }
+        if (!ok) continue;
+      }
       const double moved = std::sqrt(dot(x, x));
       if (!(moved > 0)) continue;
       place(v, L, x);
       ++*moves;
+      if (slides) ++*slide_moves;
       worst = fmax(worst, moved);
     }
     return worst;
@@ -456,7 +505,8 @@ struct Smoother {
   // One optimiser sweep over the active nodes; returns the largest relative move and counts
   // accepted moves and node visits. A node stays active while it or a node of one of its hexes
   // moves by more than the tolerance, so converged regions cost nothing in later sweeps.
-  double optimise_sweep(Vec<uint8_t>& active, double floor_sj, size_t* moves, size_t* visits) {
+  double optimise_sweep(Vec<uint8_t>& active, double floor_sj, size_t* moves, size_t* visits,
+                        size_t* slide_moves) {
     double worst = 0;
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     const double zero[3] = {0, 0, 0};
@@ -484,11 +534,15 @@ struct Smoother {
       const uint32_t qv = tangled ? 1u : qpow;
       Eval e0;
       evaluate(T, nt, zero, delta, qv, true, guard, e0);
+      const bool slides = sliding(v);
+      const Vec3 nrm = slides ? slide_normal(v) : Vec3{0, 0, 0};
+      if (slides) tangential(nrm, e0.g);
       const double gn = std::sqrt(dot(e0.g, e0.g));
       // At a stationary point (e.g. a node of a uniform grid) there is nothing to gain.
       if (!(gn > 1e-12 * static_cast<double>(nt))) continue;
       double dir[3];
       newton_direction(e0.h, e0.g, dir);
+      if (slides) tangential(nrm, dir);
       double slope = dot(e0.g, dir);
       if (!(slope < 0)) {
         for (int k = 0; k < 3; ++k) dir[k] = -e0.g[k] / gn;
@@ -503,6 +557,7 @@ struct Smoother {
       const double min_alpha = fmax(0.1 * o.tolerance, 1e-12) / fmax(dn, 1e-300);
       for (int ls = 0; ls < 40 && !ok && alpha >= min_alpha; ++ls, alpha *= 0.5) {
         for (int k = 0; k < 3; ++k) x[k] = alpha * dir[k];
+        if (slides && !onto_surface(v, L, x)) continue;
         Eval e1;
         evaluate(T, nt, x, delta, qv, false, guard, e1);
         if (!e1.finite || !(e1.f <= e0.f + 1e-4 * alpha * slope)) continue;
@@ -513,6 +568,7 @@ struct Smoother {
       if (!ok) continue;
       place(v, L, x);
       ++*moves;
+      if (slides) ++*slide_moves;
       const double moved = std::sqrt(dot(x, x));
       worst = fmax(worst, moved);
       if (moved > o.tolerance)
@@ -580,7 +636,10 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
 
   Smoother s(m, fixed, o);
   STC_TRY(s.build(d));
-  for (uint32_t v = 0; v < m.xyz.size(); ++v) r.free_nodes += s.free_node(v);
+  for (uint32_t v = 0; v < m.xyz.size(); ++v) {
+    r.free_nodes += s.free_node(v);
+    r.slide_nodes += s.free_node(v) && s.sliding(v);
+  }
 
   // The best state so far (smooth.h): fewest inverted hexes, then the highest min.
   IdVec<NodeId, Vec3> best(m.xyz.raw().alloc());
@@ -636,7 +695,8 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
         mesh_quality(m, qs);
         floor_sj = qs.min;
       }
-      r.last_max_move = s.optimise_sweep(active, floor_sj, &r.moves, &r.node_visits);
+      r.last_max_move =
+          s.optimise_sweep(active, floor_sj, &r.moves, &r.node_visits, &r.slide_moves);
       if (r.last_max_move <= o.tolerance) {
         r.converged = true;
         break;
@@ -657,7 +717,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     q.inverted = best_inverted;  // of the state the sweeps start from
     for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
       ++r.untangle_iterations;
-      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves);
+      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves, &r.slide_moves);
       mesh_quality(m, q);
       if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
       if (moved <= o.tolerance) break;

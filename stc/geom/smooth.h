@@ -1,5 +1,5 @@
-// Interior node placement for hex meshes with the boundary fixed: Gauss-Seidel Laplacian
-// smoothing, then simultaneous untangling and shape optimisation of the hex corners.
+// Interior node placement for hex meshes with the boundary fixed (or sliding on a surface):
+// Gauss-Seidel Laplacian smoothing, then simultaneous untangling and shape optimisation.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -7,6 +7,7 @@
 #include "stc/core/status.h"
 #include "stc/core/vec.h"
 #include "stc/geom/quality.h"
+#include "stc/geom/surface_place.h"
 #include "stc/mesh/mesh.h"
 
 namespace stc {
@@ -61,6 +62,13 @@ struct SmoothOptions {
   // term that can prefer a folded corner. 0 sweeps skips the phase.
   uint32_t untangle_iterations = 100;
   double untangle_beta = 0.05;
+  // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
+  // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
+  // and kept only when the projected position still improves the node's objective; the
+  // Laplacian leaves them where they are. For the new nodes of a boundary that wedge resolution
+  // changed: they must stay on the input surface, but not at any one point of it. Null: they
+  // stay put like fixed[i] == 1 nodes. Read during the call only.
+  const SurfaceProjector* slide_surface = nullptr;
 };
 
 struct SmoothReport {
@@ -69,6 +77,8 @@ struct SmoothReport {
   QualityStats before, after;
   size_t free_nodes = 0;                // nodes that may move (not fixed, in some hex)
   uint32_t laplacian_iterations = 0;    // sweeps done
+  size_t slide_nodes = 0;               // free nodes that slide on slide_surface
+  size_t slide_moves = 0;               // accepted moves of sliding nodes, all phases
   uint32_t untangle_iterations = 0;     // untangling sweeps done
   size_t untangle_moves = 0;            // node moves of the untangling sweeps
   uint32_t iterations = 0;              // optimiser sweeps done (both runs)
@@ -84,7 +94,8 @@ struct SmoothReport {
   double seconds = 0, laplacian_seconds = 0, untangle_seconds = 0, optimise_seconds = 0;
 };
 
-// Moves the nodes with fixed[i] == 0 (fixed has one entry per node; nodes in no hex never move).
+// Moves the nodes with fixed[i] == 0, and those with fixed[i] == 2 on o.slide_surface (fixed has
+// one entry per node; any other value fixes the node; nodes in no hex never move).
 // Errors: invalid_argument (fixed of the wrong size, bad options), index_out_of_range,
 // repeated_node (a hex with a repeated node), nonfinite_coordinate, out_of_memory. An inverted
 // hex left over is not an error: r.inverted_after says so.

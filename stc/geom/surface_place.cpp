@@ -21,19 +21,38 @@ inline double dist2(const Vec3& a, const Vec3& b) {
   return dot(e, e);
 }
 
-struct Tri {
-  Vec3 a, b, c, lo, hi;  // corners and bounding box
-};
+}  // namespace
 
-Tri make_tri(const Vec3& a, const Vec3& b, const Vec3& c) {
-  return Tri{a, b, c, Vec3{fmin(a.x, fmin(b.x, c.x)), fmin(a.y, fmin(b.y, c.y)), fmin(a.z, fmin(b.z, c.z))},
-             Vec3{fmax(a.x, fmax(b.x, c.x)), fmax(a.y, fmax(b.y, c.y)), fmax(a.z, fmax(b.z, c.z))}};
+Status SurfaceProjector::build(const IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad4>& quads,
+                               Diag& d) {
+  tris_.clear();
+  for (QuadId q : quads.ids())
+    for (int i = 0; i < 4; ++i)
+      if (!quads[q].n[i].valid() || quads[q].n[i].idx() >= xyz.size())
+        return d.fail(Status::index_out_of_range, "surface quad %u: node %d is outside 1..%zu",
+                      q.idx() + 1, i + 1, xyz.size());
+  if (!tris_.reserve(4 * quads.size()))
+    return d.fail(Status::out_of_memory, "out of memory for %zu surface triangles",
+                  4 * quads.size());
+  for (QuadId q : quads.ids()) {
+    const Quad4& qd = quads[q];
+    Vec3 c{0, 0, 0};
+    for (int i = 0; i < 4; ++i) c = add_scaled(c, xyz[qd.n[i]], 0.25);
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 &a = xyz[qd.n[i]], &b = xyz[qd.n[(i + 1) % 4]];
+      (void)tris_.push_back(
+          Tri{a, b, c, Vec3{fmin(a.x, fmin(b.x, c.x)), fmin(a.y, fmin(b.y, c.y)), fmin(a.z, fmin(b.z, c.z))},
+              Vec3{fmax(a.x, fmax(b.x, c.x)), fmax(a.y, fmax(b.y, c.y)), fmax(a.z, fmax(b.z, c.z))}});
+    }
+  }
+  return Status::ok;
 }
 
-Vec3 project(const Vec<Tri>& tris, const Vec3& p) {
+Vec3 SurfaceProjector::project(const Vec3& p, Vec3* normal, double* corner) const {
   Vec3 best = p;
   double bd = INFINITY;
-  for (const Tri& t : tris) {
+  const Tri* bt = nullptr;
+  for (const Tri& t : tris_) {
     // A triangle cannot be closer than its bounding box.
     const double dx = fmax(0.0, fmax(t.lo.x - p.x, p.x - t.hi.x));
     const double dy = fmax(0.0, fmax(t.lo.y - p.y, p.y - t.hi.y));
@@ -44,12 +63,21 @@ Vec3 project(const Vec<Tri>& tris, const Vec3& p) {
     if (dq < bd) {
       bd = dq;
       best = q;
+      bt = &t;
+    }
+  }
+  if (corner) *corner = bt ? std::sqrt(fmin(dist2(best, bt->a), dist2(best, bt->b))) : INFINITY;
+  if (normal) {
+    *normal = Vec3{0, 0, 0};
+    if (bt) {
+      const Vec3 u = sub(bt->b, bt->a), v = sub(bt->c, bt->a);
+      const Vec3 n{u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+      const double l = std::sqrt(dot(n, n));
+      if (l > 0) *normal = Vec3{n.x / l, n.y / l, n.z / l};
     }
   }
   return best;
 }
-
-}  // namespace
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
@@ -121,17 +149,8 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
   }
   if (!to_place) return Status::ok;
 
-  Vec<Tri> tris(al);
-  if (!tris.reserve(4 * input_quads.size()))
-    return d.fail(Status::out_of_memory, "out of memory for %zu surface triangles",
-                  4 * input_quads.size());
-  for (QuadId q : input_quads.ids()) {
-    const Quad4& qd = input_quads[q];
-    Vec3 c{0, 0, 0};
-    for (int i = 0; i < 4; ++i) c = add_scaled(c, input_xyz[qd.n[i]], 0.25);
-    for (int i = 0; i < 4; ++i)
-      (void)tris.push_back(make_tri(input_xyz[qd.n[i]], input_xyz[qd.n[(i + 1) % 4]], c));
-  }
+  SurfaceProjector surf(al);
+  STC_TRY(surf.build(input_xyz, input_quads, d));
   // Boundary-edge neighbours of the nodes to place (CSR; an edge is in two quads, so each
   // neighbour appears twice: duplicates are removed per node).
   Vec<uint32_t> start(al), nbr(al);
@@ -167,7 +186,7 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
 
   for (uint32_t v = 0; v < nn; ++v) {
     if (role[v] != 2) continue;
-    const Vec3 q = project(tris, xyz[NodeId(v)]);
+    const Vec3 q = surf.project(xyz[NodeId(v)]);
     r.max_offset = fmax(r.max_offset, std::sqrt(dist2(q, xyz[NodeId(v)])));
     xyz[NodeId(v)] = q;
     ++r.placed;
@@ -212,7 +231,7 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
         m = add_scaled(m, xyz[NodeId(nbr[start[v] + k])], 1.0 / count[v]);
       const Vec3 was = xyz[NodeId(v)];
       const double before = hexes ? worst_at(v) : 0.0;
-      xyz[NodeId(v)] = project(tris, m);
+      xyz[NodeId(v)] = surf.project(m);
       if (hexes && worst_at(v) < before) {
         xyz[NodeId(v)] = was;
         ++r.rejected;

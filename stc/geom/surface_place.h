@@ -10,6 +10,27 @@
 namespace stc {
 namespace geom {
 
+// A quad surface for closest-point queries: each quad split into four triangles at its centroid
+// (a non-planar quad has no flat closest point). Linear in the triangles, with bounding-box
+// culling: meant for the few nodes of a changed boundary, not for whole meshes.
+class SurfaceProjector {
+ public:
+  explicit SurfaceProjector(Alloc& a = default_alloc()) : tris_(a) {}
+  // Errors: index_out_of_range (a quad node beyond xyz), out_of_memory.
+  Status build(const IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad4>& quads, Diag& d);
+  bool empty() const { return tris_.empty(); }
+  // The closest point to p; *normal (if non-null) gets the unit normal of its triangle (zero
+  // for a degenerate one), *corner (if non-null) its distance to the nearer of the triangle's
+  // two quad corners. An empty projector returns p.
+  Vec3 project(const Vec3& p, Vec3* normal = nullptr, double* corner = nullptr) const;
+
+ private:
+  struct Tri {
+    Vec3 a, b, c, lo, hi;  // corners and bounding box
+  };
+  Vec<Tri> tris_;
+};
+
 struct SurfacePlaceReport {
   uint32_t restored = 0;      // input nodes that had moved and were put back exactly
   uint32_t placed = 0;        // new boundary nodes placed on the input surface

@@ -102,12 +102,16 @@ typedef struct stc_smooth_report {
                                    highest min): 0 the input, 1 after the Laplacian, 2 an
                                    untangling sweep, 3 the optimiser's end, 4 the optimiser's
                                    second run after untangling */
+  size_t slide_nodes;           /* boundary nodes that slid on the input surface (below) */
 } stc_smooth_report;
 
 /* Moves the interior nodes of the current hex mesh (boundary nodes stay exactly where they are)
  * by Laplacian smoothing, then untangling and shape optimisation of the corner mean ratio, then,
  * if hexes are still inverted, untangling sweeps (Knupp's max(0, beta - det) per node) and the
  * optimiser again. The result is never worse than the input: the best state seen is kept.
+ * When the current mesh comes from stc_weave and wedge resolution changed its boundary, the
+ * boundary nodes that are not input nodes (their coordinates are no input node's) slide on the
+ * input surface instead of staying put; input nodes stay exactly at their input coordinates.
  * Inverted hexes that remain are reported in report->inverted_after, not as an error.
  * options and report may be NULL. */
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report);
