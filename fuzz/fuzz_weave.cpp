@@ -1,5 +1,6 @@
 // libFuzzer target: stc_load_surface + stc_weave (bounded by max_seconds and max_hexes) +
-// stc_check on small quad soups decoded from the input. Any status is fine; a crash, a
+// stc_check + stc_smooth (a few sweeps; new boundary nodes of a changed surface slide on the
+// input surface) on small quad soups decoded from the input. Any status is fine; a crash, a
 // sanitizer report, a leak or a hang is not.
 //
 // Input layout (missing bytes end the soup early):
@@ -62,6 +63,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const stc_status s = stc_weave(ctx, &o, &r);
     if (s == STC_OK) {
       (void)stc_check(ctx);
+      stc_smooth_options so;
+      memset(&so, 0, sizeof so);
+      so.struct_size = sizeof so;
+      so.laplacian_iterations = 2;
+      so.max_iterations = 4;
+      stc_smooth_report sr;
+      memset(&sr, 0, sizeof sr);
+      sr.struct_size = sizeof sr;
+      (void)stc_smooth(ctx, &so, &sr);
       stc_mesh_info info;
       memset(&info, 0, sizeof info);
       info.struct_size = sizeof info;
