@@ -63,6 +63,21 @@ def main():
           f"({len(same)} bounded by the input surface, {len(valid) - len(same)} by a modified one), "
           f"{len(untangled)} with no inverted hex")
     print("statuses: " + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())))
+    # Issue 5 asks to check the paper's claim that wedges from weaving always give case 1
+    # (a loop split) when they reach the surface: the surface events of the valid meshes.
+    cases = {"split": 0, "keep": 0, "splice": 0}
+    for r in valid:
+        for k, v in r.get("resolution", {}).get("loop_cases", {}).items():
+            cases[k] = cases.get(k, 0) + v
+    res = [r.get("resolution", {}) for r in valid]
+    print(f"surface events of the valid meshes: case 1 (split) {cases['split']}, case 2 (keep) "
+          f"{cases['keep']}, case 3 (splice) {cases['splice']}; wedges collapsed "
+          f"{sum(x.get('wedges_collapsed', 0) for x in res)}, driven "
+          f"{sum(x.get('wedges_driven', 0) for x in res)}, met "
+          f"{sum(x.get('wedges_met', 0) for x in res)}; degree-2 2-cells formed "
+          f"{sum(x.get('degree2_formed', 0) for x in res)}, removed "
+          f"{sum(x.get('degree2_removed', 0) for x in res)}; inverted hexes "
+          f"{sum(r.get('inverted_hexes', 0) for r in valid)}")
     for r in rows:
         if r.get("message"):
             print(f"  {r['surface_name']}: {r['message'][:160]}")
