@@ -1,5 +1,6 @@
 // Weave closings whose wedges resolve (WeaveOptions::resolve): plantri surfaces whose first
-// closing does not resolve now weave into one that does, validated; the test is deterministic;
+// closing does not resolve now weave into one that does (from the surface, or from a layer on
+// it), validated; the test is deterministic;
 // a surface with no resolvable closing in budget gets the first one, as without the option;
 // boxes are untouched.
 #include <doctest/doctest.h>
@@ -185,5 +186,66 @@ TEST_CASE("testing closings leaves the weave of boxes as it is") {
     CHECK(r.closing_kinds[0] == 1);
     CHECK(r.steps == r0.steps);
     CHECK(same_hexes(s0, s));
+  }
+}
+
+TEST_CASE("surfaces whose closings from the surface do not resolve: closed from a layer") {
+  // c3_F12_00010 and c3_F10_00000: every closing the searches from the surface test ties its
+  // wedges into a knot that does not resolve (a hex glued to itself); the search from a layer
+  // on the surface finds one whose wedges resolve (changing the surface). c3_F10_00000 has
+  // spent its 64 trials before that search and gets it from the layer search's own reserve.
+  struct Case {
+    const char* name;
+    size_t hexes, wedges, tested, live, collapsed, driven, changes;
+  };
+  const Case cases[] = {{"c3_F12_00010.obj", 14, 4, 23, 18, 1, 3, 20},
+                        {"c3_F10_00000.obj", 12, 2, 68, 54, 0, 2, 6}};
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    stc::Mesh m;
+    if (!read_surface(c.name, m)) {
+      MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+      return;
+    }
+    const stc::ResolveOptions ro = host_resolve();
+    stc::Diag d;
+    stc::Stc s0;
+    stc::WeaveReport r0;
+    weave_unresolvable_first(m, ro, s0, r0);
+    CHECK(r0.by_kind[int(stc::OpKind::layer)] == 0);
+
+    stc::WeaveOptions opt;
+    opt.resolve = &ro;
+    stc::Stc s;
+    stc::WeaveReport r;
+    REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+    CHECK(r.hexes == c.hexes);
+    CHECK(r.wedges == c.wedges);
+    CHECK(r.by_kind[int(stc::OpKind::layer)] == 1);  // the closing starts with the layer
+    CHECK(r.closings_tested == c.tested);
+    CHECK(r.closings_resolved == 1);                 // the layer search ends at the first
+    CHECK(r.closing_kinds[2] == 1);
+    CHECK(r.closing_kinds[0] + r.closing_kinds[1] + r.closing_kinds[3] == 0);
+    CHECK_FALSE(same_hexes(s0, s));
+    stc::ResolutionReport rr;
+    resolve_to_valid_mesh(s, ro, rr);
+    CHECK(rr.wedges == c.wedges);
+    CHECK(rr.collapsed == c.collapsed);
+    CHECK(rr.driven == c.driven);
+    CHECK(rr.changes.size() == c.changes);
+    CHECK(stc::count_live_hexes(s) == c.live);
+    CHECK(stc::check_stc(s, stc::kCheckStrict, d) == stc::Status::ok);
+
+    // Deterministic: the same closing again, bit for bit, after the same searches and trials,
+    // and the same resolved mesh.
+    stc::Stc s2;
+    stc::WeaveReport r2;
+    REQUIRE(stc::weave(m, opt, s2, r2, d) == stc::Status::ok);
+    CHECK(r2.closings_tested == r.closings_tested);
+    CHECK(r2.search_states == r.search_states);
+    CHECK(r2.steps == r.steps);
+    stc::ResolutionReport rr2;
+    resolve_to_valid_mesh(s2, ro, rr2);
+    CHECK(same_hexes(s, s2));
   }
 }

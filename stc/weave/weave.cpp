@@ -41,6 +41,14 @@ constexpr uint32_t kNone = 0xffffffffu;
 // Price of a wedge (in hexes) in the search that looks again for a closing whose wedges
 // resolve, after the first closings found (at the usual price, 4) did not.
 constexpr float kRetryWedgeCost = 12;
+// When neither finds one, the search from the surface of a small volume runs once more from a
+// layer of hexes on the whole front (every closing then starts with Op layer). The closings
+// from the surface tie their wedges into knots within a few hexes next to the surface (a
+// collapse would glue a hex to itself or pinch the surface); those from a layer have more
+// hexes and their wedges resolve far more often. That search may test a few closings past the
+// volume's trial budget.
+constexpr uint32_t kLayerTrials = 8;
+constexpr uint32_t kLayerTrialHexes = 512;
 
 // Rank of each kind among equally good operations: joins first (they shrink the front and
 // complete chords), then the placements that finish the most edges.
@@ -276,6 +284,7 @@ class FrontSearch {
     bool wedges = false;      // wedge operations allowed
     float wedge_cost = 4;     // price of one wedge, in hexes
     float front_weight = 5;   // weight of the front size in the order states are taken
+    bool root_layer = false;  // search from the root with a layer on it (see kLayerTrials)
     bool lazy = false;        // children built when taken (run_lazy), for larger fronts
     // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
     // with *timed_out set.
@@ -388,6 +397,11 @@ class FrontSearch {
     nodes_.clear();
     heap_.clear();
     STC_TRY(root_.copy_from(root, d));
+    prefix_layer_ = lim.root_layer;
+    if (prefix_layer_) {
+      if (root_.check(Op{OpKind::layer, kNoDart}).refusal != Refusal::ok) return Status::ok;
+      STC_TRY(root_.apply(Op{OpKind::layer, kNoDart}, nullptr, d));
+    }
     root_.touched().clear();
     if (!table_.assign(size_t(1) << 16, 0)) return oom(d);
     used_ = 0;
@@ -455,6 +469,7 @@ class FrontSearch {
   Status closing(uint32_t s, Op op, Vec<Op>& out, bool* found, bool* stop, Diag& d) {
     STC_TRY(path_to(s) == Status::ok ? Status::ok : oom(d));
     cand_.clear();
+    if (prefix_layer_ && !cand_.push_back(Op{OpKind::layer, kNoDart})) return oom(d);
     for (size_t k = path_.size(); k-- > 0;)
       if (!cand_.push_back(path_[k])) return oom(d);
     if (!cand_.push_back(op)) return oom(d);
@@ -544,6 +559,7 @@ class FrontSearch {
   Vec<Op> ops_, path_, cand_;
   const size_t* expanded_ = nullptr;
   uint64_t stop_at_ = ~uint64_t(0);  // expanded states at which the search ends
+  bool prefix_layer_ = false;        // paths start with a layer (Limits::root_layer)
 };
 
 double elapsed(std::chrono::steady_clock::time_point t0) {
@@ -571,6 +587,7 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   Status search_close(bool wedges, bool* found, bool lazy = false);
+  Status search_again(FrontSearch::Limits lim, float wedge_cost, bool layered);
   // Closings whose wedges resolve (WeaveOptions::resolve).
   static Status rate_cb(void* user, const Vec<Op>& path, int* rank, bool* stop) {
     return static_cast<Weaver*>(user)->rate_closing(path, rank, stop);
@@ -758,21 +775,17 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
     // other closings (more hexes, fewer or other wedges) first; its closing is taken only when
     // its wedges resolve. Only for the search from the surface of a small volume (not lazy):
     // on the stuck fronts of large volumes a second search costs more than a weave.
-    if (!first_plan_.copy_from(plan_)) return d_.fail(Status::out_of_memory, "out of memory");
-    lim.wedge_cost = kRetryWedgeCost;
-    bool again = false;
-    size_t expanded2 = 0;
-    STC_TRY(search_.run(front_, lim, plan_, &again, &expanded2, d_));
-    rep_.searches++;
-    rep_.search_states += expanded2;
-    if (knobs().trace)
-      fprintf(stderr, "search again (wedge cost %g): %s after %zu states (rank %d)\n",
-              double(kRetryWedgeCost), again ? "found" : "not found", expanded2, search_.best_rank);
-    if (!again || search_.best_rank >= 3) {
-      plan_.swap(first_plan_);
-      search_.best_rank = 3;
-    }
-    if (search_.timed_out && !again) return time_limit();
+    STC_TRY(search_again(lim, kRetryWedgeCost, false));
+  }
+  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank == 3 && !search_.timed_out) {
+    // Still none that resolves: the search from a layer on the front (kLayerTrials), at the
+    // usual wedge price, with room for the layer's front, ending at the first closing whose
+    // wedges resolve.
+    if (trials_left_ < kLayerTrials) trials_left_ = kLayerTrials;
+    if (trial_hexes_left_ < kLayerTrialHexes) trial_hexes_left_ = kLayerTrialHexes;
+    lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
+    search_.judge.accept_rank = 2;
+    STC_TRY(search_again(lim, FrontSearch::Limits{}.wedge_cost, true));
   }
   if (knobs().trace) {
     fprintf(stderr, "search (wedges %d, lazy %d) front %zu: %s after %zu states, %.2f s:", wedges,
@@ -782,6 +795,30 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
       for (const Op& o : plan_) fprintf(stderr, " %s", op_name(o.kind));
     fprintf(stderr, " (rank %d)\n", search_.best_rank);
   }
+  return Status::ok;
+}
+
+// One more search from the surface of a small volume whose closing (in plan_, rank 3) does not
+// resolve: with wedges at `wedge_cost` (and from a layer on the front when `layered`). Its
+// closing replaces plan_ only when its wedges resolve.
+Status Weaver::search_again(FrontSearch::Limits lim, float wedge_cost, bool layered) {
+  if (!first_plan_.copy_from(plan_)) return d_.fail(Status::out_of_memory, "out of memory");
+  lim.wedge_cost = wedge_cost;
+  lim.root_layer = layered;
+  bool again = false;
+  size_t expanded = 0;
+  STC_TRY(search_.run(front_, lim, plan_, &again, &expanded, d_));
+  rep_.searches++;
+  rep_.search_states += expanded;
+  if (knobs().trace)
+    fprintf(stderr, "search again (wedge cost %g%s): %s after %zu states (rank %d)\n",
+            double(wedge_cost), layered ? ", from a layer" : "", again ? "found" : "not found",
+            expanded, search_.best_rank);
+  if (!again || search_.best_rank >= 3) {
+    plan_.swap(first_plan_);
+    search_.best_rank = 3;
+  }
+  if (search_.timed_out && !again) return time_limit();
   return Status::ok;
 }
 

@@ -43,14 +43,17 @@ struct WeaveOptions {
   // and these options, and the weave keeps looking for another closing while the wedges do not
   // resolve: the search goes on within its state budget (at most as many states again as the
   // first closing took, plus a tenth of the budget), the search from the surface of a small
-  // volume is run again with wedges priced higher, and the volume's later ways are tried.
+  // volume is run again with wedges priced higher, then (still none resolving) from a layer of
+  // hexes on the whole surface (closings of more hexes, whose wedges resolve far more often
+  // on the plantri surfaces), and the volume's later ways are tried.
   // Preferred, in order: no wedge, wedges that resolve without changing the surface, wedges
   // that resolve, and otherwise the first closing found (what the weave gives without this).
   // Null: the first closing is kept. The pointee is read during the call only.
   const ResolveOptions* resolve = nullptr;
   // Closings tested per volume at most, and the hexes of all of a volume's tested closings at
   // most (a trial resolves a whole volume: on a few hundred hexes it costs about a tenth of a
-  // second, so a large volume gets few). Both count work, not time.
+  // second, so a large volume gets few). Both count work, not time. The search from a layer
+  // may test up to 8 closings (512 hexes) past them.
   uint32_t resolve_trials = 64;
   uint32_t resolve_trial_hexes = 2048;
   // The later ways (each a whole weave of the volume) are tried for wedges that do not resolve
