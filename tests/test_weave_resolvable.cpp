@@ -190,16 +190,19 @@ TEST_CASE("testing closings leaves the weave of boxes as it is") {
 }
 
 TEST_CASE("surfaces whose closings from the surface do not resolve: closed from a layer") {
-  // c3_F12_00010 and c3_F10_00000: every closing the searches from the surface test ties its
-  // wedges into a knot that does not resolve (a hex glued to itself); the search from a layer
-  // on the surface finds one whose wedges resolve (changing the surface). c3_F10_00000 has
-  // spent its 64 trials before that search and gets it from the layer search's own reserve.
+  // c3_F12_00010, c3_F10_00000, c3_F14_00042: no closing the searches from the surface test
+  // resolves (their wedges are knotted within a few hexes); the search from a layer on the
+  // surface finds one whose wedges resolve (changing the surface). c3_F10_00000 has spent its
+  // 64 trials before that search and gets it from the layer search's own reserve; c3_F14_00042
+  // meets it only past the first tenth of the state budget after the first closing from the
+  // layer.
   struct Case {
     const char* name;
     size_t hexes, wedges, tested, live, collapsed, driven, changes;
   };
   const Case cases[] = {{"c3_F12_00010.obj", 14, 4, 23, 18, 1, 3, 20},
-                        {"c3_F10_00000.obj", 12, 2, 68, 54, 0, 2, 6}};
+                        {"c3_F10_00000.obj", 12, 2, 68, 54, 0, 2, 6},
+                        {"c3_F14_00042.obj", 17, 2, 13, 20, 0, 2, 12}};
   for (const Case& c : cases) {
     CAPTURE(c.name);
     stc::Mesh m;

@@ -45,10 +45,11 @@ constexpr float kRetryWedgeCost = 12;
 // layer of hexes on the whole front (every closing then starts with Op layer). The closings
 // from the surface tie their wedges into knots within a few hexes next to the surface (a
 // collapse would glue a hex to itself or pinch the surface); those from a layer have more
-// hexes and their wedges resolve far more often. That search may test a few closings past the
-// volume's trial budget.
-constexpr uint32_t kLayerTrials = 8;
-constexpr uint32_t kLayerTrialHexes = 512;
+// hexes and their wedges resolve far more often. That search may test closings past the
+// volume's trial budget (up to these), and goes on for half its state budget after its first
+// closing (a tenth was enough for 44 of the 74 plantri c3 surfaces, half for 5 more).
+constexpr uint32_t kLayerTrials = 32;
+constexpr uint32_t kLayerTrialHexes = 2048;
 
 // Rank of each kind among equally good operations: joins first (they shrink the front and
 // complete chords), then the placements that finish the most edges.
@@ -301,6 +302,7 @@ class FrontSearch {
   Status partial_path(Vec<Op>& out, bool* have, Diag& d) {
     *have = false;
     out.clear();
+    if (prefix_layer_) return Status::ok;  // its paths start after the layer
     if (best_partial == kNone || best_partial >= nodes_.size()) return Status::ok;
     STC_TRY(path_to(best_partial) == Status::ok ? Status::ok : oom(d));
     for (size_t k = path_.size(); k-- > 0;)
@@ -785,6 +787,7 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
     if (trial_hexes_left_ < kLayerTrialHexes) trial_hexes_left_ = kLayerTrialHexes;
     lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
     search_.judge.accept_rank = 2;
+    search_.judge.more_states = lim.budget / 2;
     STC_TRY(search_again(lim, FrontSearch::Limits{}.wedge_cost, true));
   }
   if (knobs().trace) {

@@ -53,7 +53,7 @@ struct WeaveOptions {
   // Closings tested per volume at most, and the hexes of all of a volume's tested closings at
   // most (a trial resolves a whole volume: on a few hundred hexes it costs about a tenth of a
   // second, so a large volume gets few). Both count work, not time. The search from a layer
-  // may test up to 8 closings (512 hexes) past them.
+  // may test up to 32 closings (2048 hexes) past them.
   uint32_t resolve_trials = 64;
   uint32_t resolve_trial_hexes = 2048;
   // The later ways (each a whole weave of the volume) are tried for wedges that do not resolve
