@@ -47,7 +47,8 @@ constexpr float kRetryWedgeCost = 12;
 // collapse would glue a hex to itself or pinch the surface); those from a layer have more
 // hexes and their wedges resolve far more often. That search may test closings past the
 // volume's trial budget (up to these), and goes on for half its state budget after its first
-// closing (a tenth was enough for 44 of the 74 plantri c3 surfaces, half for 5 more).
+// closing (going on for a tenth, as the other searches do, 63 of the 74 plantri c3 surfaces
+// gave valid meshes; for half, 68).
 constexpr uint32_t kLayerTrials = 32;
 constexpr uint32_t kLayerTrialHexes = 2048;
 
