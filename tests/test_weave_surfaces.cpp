@@ -158,8 +158,38 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
   MESSAGE("debug build: the gmsh surfaces are surveyed by the Release suite only");
   return;
 #endif
-  // 20 s each: four of the six hit it with their fronts growing (the limit is the survey's cost).
+  // 20 s each (wall): the four that do not close end at the weave's bound on hexes per way or at
+  // this limit (the limit is the survey's cost).
   survey(files, "gmsh", 20.0);
+}
+
+// bentrod_coarse does not close yet (issue 4): its fronts leave the volume (at 800 hexes, half
+// of the front's corners lie outside the surface's bounding box). Each way now ends at its
+// bound on hexes, four times the volume's estimate and surface quads (3372), so the weave
+// fails by its own operation-counted bounds within seconds of CPU instead of running into the
+// caller's time limit (before: the last way went on towards 137000 operations).
+TEST_CASE("bentrod_coarse fails by the weave's bound on hexes, not by the time limit") {
+  const std::string path = STC_SHARED_DIR "/surfaces/gmsh/bentrod_coarse.obj";
+  stc::Mesh m;
+  stc::Diag d;
+  if (stc::read_obj(path.c_str(), m, d) != stc::Status::ok) {
+    MESSAGE("skipped: " << path << " is absent");
+    return;
+  }
+#ifndef NDEBUG
+  MESSAGE("debug build: the gmsh surfaces are woven by the Release suite only");
+  return;
+#endif
+  stc::WeaveOptions opt;
+  opt.max_seconds = 300;  // a guard only: the bound on hexes ends the weave long before
+  stc::Stc s;
+  stc::WeaveReport rep;
+  const stc::Status st = stc::weave(m, opt, s, rep, d);
+  const std::string msg = d.message();
+  MESSAGE(stc::status_name(st) << ": " << msg);
+  CHECK(st == stc::Status::weave_failed);
+  CHECK_MESSAGE(msg.find("no closing within 3372 hexes") != std::string::npos, msg);
+  CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves the output empty
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include "stc/check/check.h"
+#include "stc/core/hex_table.h"
 #include "stc/weave/surface_check.h"
 #include "stc/wedge/wedge.h"
 
@@ -570,6 +571,7 @@ class Weaver {
   Status refresh_touched();
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
+  void trace_geometry(uint32_t c) const;
   Status search_close(bool wedges, bool* found, bool lazy = false);
   // Closings whose wedges resolve (WeaveOptions::resolve).
   static Status rate_cb(void* user, const Vec<Op>& path, int* rank, bool* stop) {
@@ -699,6 +701,41 @@ Status Weaver::refresh_touched() {
       return d_.fail(Status::out_of_memory, "out of memory");
   }
   return Status::ok;
+}
+
+// STC_WEAVE_TRACE: where the front is, from the positions it gives its nodes: the volume of the
+// way's hexes (each from the mean edge vectors of its corners) against the enclosed volume,
+// the hexes of no positive volume, and the front corners outside the surface's bounding box.
+void Weaver::trace_geometry(uint32_t c) const {
+  const SurfaceComponent& comp = info_.comps[c];
+  double vol = 0;
+  size_t flat = 0, outside = 0, corners = 0;
+  for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
+    Vec3 p[8];
+    for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
+    // Mean of the four hex edges along each local axis (corner pairs from the hex table).
+    Vec3 ax[3] = {};
+    for (int e = 0; e < 12; ++e) {
+      const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
+      Vec3& t = ax[e / 4];
+      t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
+    }
+    const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
+    const double v = x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
+                     x.z * (y.x * z.y - y.y * z.x);
+    vol += v;
+    flat += v <= 0;
+  }
+  for (uint32_t q = 0; q < front_.num_quad_slots(); ++q) {
+    if (!front_.quad_alive(q)) continue;
+    for (int i = 0; i < 4; ++i, ++corners) {
+      const Vec3 a = front_.xyz(front_.quad(q).n[i]);
+      outside += a.x < comp.lo.x || a.y < comp.lo.y || a.z < comp.lo.z || a.x > comp.hi.x ||
+                 a.y > comp.hi.y || a.z > comp.hi.z;
+    }
+  }
+  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu of %zu\n",
+          vol, comp.volume, flat, outside, corners);
 }
 
 Status Weaver::stuck_failure(uint32_t c) {
@@ -1123,11 +1160,24 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   int layers_left = tu.layers;
   // A front that grows past this has met no closing: no more placements that grow it.
   const size_t growth_cap = (comp.count > 64 ? comp.count : 64) * 3 / 2;
+  // A way that has made this many hexes has left the volume: its hexes hold the enclosed volume
+  // already (bentrod_coarse: at about 250 of its estimated 281 hexes), and the front, about as
+  // large as the surface, goes on outside it (half of its corners outside the surface's
+  // bounding box 1000 operations later), where no closing was ever seen. Closed volumes stay
+  // below the estimate plus the surface quads (cube_coarse 217 of 238, sphere_coarse 943 of
+  // 1018); four times that, plus a margin for tiny volumes, ends the way.
+  const size_t hex_cap = static_cast<size_t>(4.0 * (est_[c] + comp.count)) + 1024;
+  const size_t hexes0 = out_.hex_nodes.size();
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
                      "volume %u: no closing within %llu operations (%zu front quads left)", c + 1,
                      (unsigned long long)step_end, front_.num_front_quads());
+    if (out_.hex_nodes.size() - hexes0 > hex_cap)
+      return d_.fail(Status::weave_failed,
+                     "volume %u: no closing within %zu hexes, four times the volume's estimate "
+                     "(%.0f) and surface quads (%zu front quads left)",
+                     c + 1, hex_cap, est_[c], front_.num_front_quads());
     const bool growth_ok = front_.num_front_quads() < growth_cap;
     if (growth_ok != queue_mode_.allow_growth) queue_mode_.allow_growth = growth_ok;
     uint32_t v;
@@ -1208,7 +1258,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       fprintf(stderr, "step %llu: front %zu hexes %zu last %s:", (unsigned long long)steps_, front_.num_front_quads(), out_.hex_nodes.size(), op_name(op.kind));
       for (int k = 1; k < kOpKinds; ++k)
         if (front_.stats().by_kind[k]) fprintf(stderr, " %s %u", op_name(OpKind(k)), front_.stats().by_kind[k]);
-      fprintf(stderr, "\n");
+      trace_geometry(c);
     }
     STC_TRY(refresh_touched());
   }
