@@ -186,7 +186,7 @@ TEST_CASE("bentrod_coarse fails by the weave's bound on hexes, not by the time l
   stc::WeaveReport rep;
   const stc::Status st = stc::weave(m, opt, s, rep, d);
   const std::string msg = d.message();
-  MESSAGE(stc::status_name(st) << ": " << msg);
+  MESSAGE(std::string(stc::status_name(st)) << ": " << msg);
   CHECK(st == stc::Status::weave_failed);
   CHECK_MESSAGE(msg.find("no closing within 3372 hexes") != std::string::npos, msg);
   CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves the output empty
