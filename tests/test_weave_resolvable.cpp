@@ -23,10 +23,13 @@ bool read_surface(const std::string& name, stc::Mesh& m) {
   return stc::read_obj((kPlantri + name).c_str(), m, d) == stc::Status::ok;
 }
 
-// The default strategy, each step validated (as stc_weave runs it).
+// The default strategy, each step validated (as stc_weave runs it), without the knot search:
+// these surfaces were chosen for closings the one-at-a-time pass does not resolve (the search
+// resolves some of them: tests/test_wedge_knots.cpp).
 stc::ResolveOptions host_resolve() {
   stc::ResolveOptions ro;
   ro.wedge.validate = true;
+  ro.search_trials = 0;
   return ro;
 }
 

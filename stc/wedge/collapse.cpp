@@ -51,9 +51,10 @@ Vec3 merged_position(const Stc& s, const Vec<uint8_t>& surf, NodeId keep, NodeId
 // Another live hex than the ones excluded, or a quad other than `except`, holding both nodes:
 // merging them would make it degenerate. Returns a description in msg.
 bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, QuadId except,
-                    char* msg, size_t cap) {
+                    char* msg, size_t cap, HexId ex3 = HexId(), HexId ex4 = HexId(),
+                    QuadId except2 = QuadId()) {
   for (HexId h : s.hex_nodes.ids()) {
-    if (!alive(s, h) || h == ex1 || h == ex2) continue;
+    if (!alive(s, h) || h == ex1 || h == ex2 || h == ex3 || h == ex4) continue;
     if (hex_has(s.hex_nodes[h], u) && hex_has(s.hex_nodes[h], v)) {
       snprintf(msg, cap, "hex %u also holds nodes %u and %u", h.idx() + 1, u.idx() + 1,
                v.idx() + 1);
@@ -61,7 +62,7 @@ bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, Quad
     }
   }
   for (QuadId q : s.quad_nodes.ids()) {
-    if (q == except) continue;
+    if (q == except || q == except2) continue;
     if (quad_has(s.quad_nodes[q], u) && quad_has(s.quad_nodes[q], v)) {
       snprintf(msg, cap, "surface quad %u also holds nodes %u and %u", q.idx() + 1, u.idx() + 1,
                v.idx() + 1);
@@ -940,6 +941,177 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
       return st;
     }
   }
+  return finish_wedge_step(s, snap, o, step, d);
+}
+
+namespace {
+
+// The side pair (0: a, b; 1: c, d) of wedge w whose two faces lie on the side pair of wedge v
+// (*vpair), or -1.
+int shared_side_pair(const Stc& s, const Wedge& w, const Wedge& v, int* vpair) {
+  for (int p = 0; p < 2; ++p) {
+    const Link l1 = s.link[half_face(w.hex, w.sides[2 * p])];
+    const Link l2 = s.link[half_face(w.hex, w.sides[2 * p + 1])];
+    if (!l1.is_half_face() || !l2.is_half_face() || hex_of(l1.half_face()) != v.hex ||
+        hex_of(l2.half_face()) != v.hex)
+      continue;
+    const uint32_t f1 = local_face(l1.half_face()), f2 = local_face(l2.half_face());
+    for (int q = 0; q < 2; ++q)
+      if ((f1 == v.sides[2 * q] && f2 == v.sides[2 * q + 1]) ||
+          (f1 == v.sides[2 * q + 1] && f2 == v.sides[2 * q])) {
+        *vpair = q;
+        return p;
+      }
+  }
+  return -1;
+}
+
+}  // namespace
+
+Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const WedgeOptions& o,
+                           WedgeStep& step, Diag& d) {
+  Wedge w[2];
+  STC_TRY(describe_wedge(s, w1.hex, w1.z_face, w[0], d));
+  STC_TRY(describe_wedge(s, w2.hex, w2.z_face, w[1], d));
+  if (w[0].hex == w[1].hex)
+    return d.fail(Status::invalid_argument, "collapse_wedge_pair: one wedge given twice (hex %u)",
+                  w[0].hex.idx() + 1);
+  int pair[2] = {-1, -1};
+  pair[0] = shared_side_pair(s, w[0], w[1], &pair[1]);
+  if (pair[0] < 0)
+    return d.fail(Status::invalid_argument,
+                  "collapse_wedge_pair: no side pair of the wedge at hex %u lies on a side pair of "
+                  "the wedge at hex %u", w[0].hex.idx() + 1, w[1].hex.idx() + 1);
+  // What each wedge's other side pair glues, and its base face.
+  Link la[2], lb[2], ly[2];
+  NodeId y0[2], y2[2];
+  char why[200];
+  for (int i = 0; i < 2; ++i) {
+    const int p = 1 - pair[i];
+    la[i] = s.link[half_face(w[i].hex, w[i].sides[2 * p])];
+    lb[i] = s.link[half_face(w[i].hex, w[i].sides[2 * p + 1])];
+    ly[i] = s.link[half_face(w[i].hex, w[i].base_face)];
+    if (!can_glue(w[i].hex, la[i], lb[i], why, sizeof why))
+      return d.fail(Status::invalid_argument, "collapse_wedge_pair at hex %u: %s",
+                    w[i].hex.idx() + 1, why);
+    const HexId other = w[1 - i].hex;
+    const Link ls[3] = {la[i], lb[i], ly[i]};
+    for (const Link& l : ls)
+      if (l.is_half_face() && hex_of(l.half_face()) == other)
+        return d.fail(Status::unsupported,
+                      "collapse_wedge_pair: the wedges at hexes %u and %u are glued across a "
+                      "third face: not handled", w[0].hex.idx() + 1, w[1].hex.idx() + 1);
+    if (ly[i].is_open())
+      return d.fail(Status::unsupported, "collapse_wedge_pair at hex %u: its base face is open",
+                    w[i].hex.idx() + 1);
+    if (ly[i].is_half_face() && (s.hex_flags[hex_of(ly[i].half_face())] & kHexWedge))
+      return d.fail(Status::unsupported,
+                    "collapse_wedge_pair at hex %u: the previous hex %u on its base chord is a "
+                    "wedge: not handled", w[i].hex.idx() + 1, hex_of(ly[i].half_face()).idx() + 1);
+    uint8_t zc[4], yc[4];
+    wedge_corners(w[i], zc, yc);
+    y0[i] = s.hex_nodes[w[i].hex].n[yc[0]];
+    y2[i] = s.hex_nodes[w[i].hex].n[yc[2]];
+  }
+  if (ly[0].is_half_face() && ly[1].is_half_face() &&
+      hex_of(ly[0].half_face()) == hex_of(ly[1].half_face()))
+    return d.fail(Status::unsupported,
+                  "collapse_wedge_pair: both base chords go on into hex %u: not handled",
+                  hex_of(ly[0].half_face()).idx() + 1);
+  Vec<uint8_t> surf(s.alloc());
+  STC_TRY(surface_node_mask(s, surf, d));
+  // The previous hexes may hold both nodes of either merge (both base diagonals on one face of
+  // one of them): it is the next wedge, whose z face folds there; describe_wedge checks it.
+  HexId prevs[2];
+  for (int i = 0; i < 2; ++i)
+    if (ly[i].is_half_face()) prevs[i] = hex_of(ly[i].half_face());
+  for (int i = 0; i < 2; ++i) {
+    const QuadId q = ly[i].is_quad() ? ly[i].quad() : QuadId();
+    const QuadId q2 = ly[1 - i].is_quad() ? ly[1 - i].quad() : QuadId();
+    if (y0[i] == y2[i]) continue;
+    if (merge_conflict(s, y0[i], y2[i], w[0].hex, w[1].hex, q, why, sizeof why, prevs[0], prevs[1], q2))
+      return d.fail(Status::invalid_argument, "collapse_wedge_pair at hex %u: %s", w[i].hex.idx() + 1, why);
+    // The other base's diagonal on the surface, the same nodes: that quad collapses there.
+    const bool same = (y0[i] == y0[1 - i] && y2[i] == y2[1 - i]) ||
+                      (y0[i] == y2[1 - i] && y2[i] == y0[1 - i]);
+    if (!q.valid() && !(same && q2.valid()) && surf[y0[i].idx()] && surf[y2[i].idx()])
+      return d.fail(Status::invalid_argument,
+                    "collapse_wedge_pair at hex %u: the base face joins surface nodes %u and %u "
+                    "diagonally: merging them would pinch the surface",
+                    w[i].hex.idx() + 1, y0[i].idx() + 1, y2[i].idx() + 1);
+  }
+  const uint32_t index = step.index;
+  step = WedgeStep{};
+  step.index = index;
+  step.op = WedgeOp::collapse_wedge;
+  step.hex = w[0].hex;
+  step.node_a = y0[0];
+  step.node_b = y2[0];
+  for (int i = 0; i < 2; ++i) {
+    if (!ly[i].is_quad()) continue;
+    const QuadId q = ly[i].quad();
+    const Quad4& qd = s.quad_nodes[q];
+    uint32_t k = 0;
+    while (k < 4 && qd.n[k] != y0[i]) ++k;
+    if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why))
+      return d.fail(Status::invalid_argument,
+                    "collapse_wedge_pair at hex %u (reaching the surface): %s", w[i].hex.idx() + 1, why);
+    if (!step.quad.valid()) {
+      step.quad = q;
+      STC_TRY(predict_loop_case(s, q, k & 1u, &step.loop_case, d));
+    }
+  }
+  StcSnapshot snap(s.alloc());
+  STC_TRY(snap.save(s, d));
+  // The shared pair vanishes with both hexes; each other pair is glued as a collapse glues it.
+  for (int i = 0; i < 2; ++i) glue(s, la[i], lb[i]);
+  kill_hex(s, w[0].hex);
+  kill_hex(s, w[1].hex);
+  NodeId keep[2];
+  for (int i = 0; i < 2; ++i) {
+    NodeId u = y0[i], v = y2[i];
+    if (i == 1) {  // through the first merge
+      if (u == y2[0]) u = keep[0];
+      if (v == y2[0]) v = keep[0];
+    }
+    keep[i] = u;
+    if (u == v) continue;
+    s.node_xyz[u] = merged_position(s, surf, u, v);
+    merge_nodes(s, u, v);
+    surf[u.idx()] = surf[u.idx()] | surf[v.idx()];
+  }
+  // Surface bases: their quads go (the higher id first: remove_quad moves the last quad).
+  QuadId qs[2];
+  for (int i = 0; i < 2; ++i)
+    if (ly[i].is_quad()) qs[i] = ly[i].quad();
+  if (qs[0].valid() && qs[1].valid() && qs[0] < qs[1]) {
+    const QuadId t = qs[0];
+    qs[0] = qs[1];
+    qs[1] = t;
+  }
+  for (int i = 0; i < 2; ++i)
+    if (qs[i].valid()) {
+      s.quad_link[qs[i]] = HalfFaceId();
+      remove_quad(s, qs[i]);
+    }
+  // Interior bases: the previous hex becomes the wedge (step.next, then step.second).
+  Status st = Status::ok;
+  int made = 0;
+  for (int i = 0; i < 2 && st == Status::ok; ++i) {
+    if (!ly[i].is_half_face()) continue;
+    const HalfFaceId g = ly[i].half_face();
+    const HexId prev = hex_of(g);
+    s.link[g] = Link::open();
+    s.hex_flags[prev] |= kHexWedge;
+    st = describe_wedge(s, prev, local_face(g), made ? step.second : step.next, d);
+    ++made;
+  }
+  if (st != Status::ok) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return st;
+  }
+  step.resolved = made == 0;
   return finish_wedge_step(s, snap, o, step, d);
 }
 

@@ -133,8 +133,6 @@ Status pillow_hexes(Stc& s, const HexId* set, size_t n, const WedgeOptions& o, W
     const HexId h = set[i];
     if (!h.valid() || h.idx() >= nh0 || !alive(s, h))
       return d.fail(Status::invalid_argument, "pillow: hex %u is not a live hex", h.idx() + 1);
-    if (s.hex_flags[h] & kHexWedge)
-      return d.fail(Status::invalid_argument, "pillow: hex %u is a wedge", h.idx() + 1);
     in[h.idx()] = 1;
   }
   if (n == 0) return d.fail(Status::invalid_argument, "pillow: no hexes");
@@ -146,10 +144,11 @@ Status pillow_hexes(Stc& s, const HexId* set, size_t n, const WedgeOptions& o, W
   step.resolved = true;
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
-  // Boundary faces of S and the nodes on them.
+  // Boundary faces of S and the nodes on them. The open z face of a wedge in S is not one: the
+  // wedge stays a wedge inside the pillow, on the inner copies of its nodes.
   auto boundary = [&](HexId h, uint32_t f) {
     const Link l = s.link[half_face(h, f)];
-    return !l.is_half_face() || !in[hex_of(l.half_face()).idx()];
+    return l.is_quad() || (l.is_half_face() && !in[hex_of(l.half_face()).idx()]);
   };
   Vec<uint32_t> copy(s.alloc());
   Vec<Vec3> sum(s.alloc());

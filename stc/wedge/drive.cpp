@@ -600,7 +600,12 @@ Status open_edges(Stc& s, NodeId n1, NodeId n2, NodeId n3, const DrivePolicy& p,
   step.hex = nh;
   step.node_a = n2;
   step.node_b = y2;
-  STC_TRY(predict_loop_case(s, step.quad, 0, &step.loop_case, d));
+  st = predict_loop_case(s, step.quad, 0, &step.loop_case, d);
+  if (st != Status::ok) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return st;
+  }
   return finish_wedge_step(s, snap, o, step, d);
 }
 
@@ -699,7 +704,13 @@ Status open_face(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep& step
   step.hex = w.hex;
   step.node_a = w.apex;
   step.node_b = y2;
-  STC_TRY(predict_loop_case(s, step.quad, w.z0 & 1u, &step.loop_case, d));
+  // The loops of a state the opening broke (one running off the surface) undo it too.
+  st = predict_loop_case(s, step.quad, w.z0 & 1u, &step.loop_case, d);
+  if (st != Status::ok) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return st;
+  }
   return finish_wedge_step(s, snap, o, step, d);
 }
 

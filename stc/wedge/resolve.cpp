@@ -141,79 +141,62 @@ Status resolve_one(Stc& s, const Wedge& w, const ResolveOptions& o, const WedgeO
   return Status::ok;
 }
 
-}  // namespace
+// The counters of a ResolutionReport that the steps change: saved before a step of the knot
+// search and put back when the step is undone, so the report tells only the path taken.
+struct Counts {
+  uint32_t collapsed, driven, met, drives_undone, steps, cases[4], degree2_max;
+  uint32_t quads_collapsed, quads_opened, pillows_before;
+  int32_t hexes_delta;
+};
 
-Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d) {
-  r.wedges = r.collapsed = r.driven = r.met = r.drives_undone = r.steps = 0;
-  memset(r.cases, 0, sizeof r.cases);
-  r.degree2_max = r.degree2_found = r.degree2_removed = r.pillows = 0;
-  r.quads_removed = r.quads_added = r.quads_collapsed = r.quads_opened = 0;
-  r.hexes_delta = 0;
+Counts counts_of(const ResolutionReport& r) {
+  Counts c;
+  c.collapsed = r.collapsed;
+  c.driven = r.driven;
+  c.met = r.met;
+  c.drives_undone = r.drives_undone;
+  c.steps = r.steps;
+  memcpy(c.cases, r.cases, sizeof c.cases);
+  c.degree2_max = r.degree2_max;
+  c.quads_collapsed = r.quads_collapsed;
+  c.quads_opened = r.quads_opened;
+  c.pillows_before = r.pillows_before;
+  c.hexes_delta = r.hexes_delta;
+  return c;
+}
+
+void set_counts(ResolutionReport& r, const Counts& c) {
+  r.collapsed = c.collapsed;
+  r.driven = c.driven;
+  r.met = c.met;
+  r.drives_undone = c.drives_undone;
+  r.steps = c.steps;
+  memcpy(r.cases, c.cases, sizeof c.cases);
+  r.degree2_max = c.degree2_max;
+  r.quads_collapsed = c.quads_collapsed;
+  r.quads_opened = c.quads_opened;
+  r.pillows_before = c.pillows_before;
+  r.hexes_delta = c.hexes_delta;
+}
+
+// What resolve_wedges needs after the wedges are gone, and to undo everything.
+struct Context {
+  const ResolveOptions* o = nullptr;
+  const WedgeOptions* wo = nullptr;
+  const StcSnapshot* original = nullptr;
+  const Vec<KeyedQuad>* input = nullptr;
+  uint32_t input_nodes = 0;
+};
+
+// The end of a resolution once no wedge is left: degree-2 2-cells and face digons removed, the
+// surface compared with the input, a changed boundary put on the input surface, compaction and
+// the strict check. On failure s is left as it is (the caller restores it).
+Status finish_resolution(Stc& s, const Context& cx, ResolutionReport& r, Diag& d) {
+  const ResolveOptions& o = *cx.o;
+  r.degree2_found = r.degree2_removed = r.pillows = 0;
+  r.quads_removed = r.quads_added = 0;
   r.surface_nodes_restored = r.surface_nodes_placed = 0;
   r.changes.clear();
-  r.failed = Wedge{};
-  if (!s.dual_valid) STC_TRY(build_wedge_dual(s, d));
-  StcSnapshot original(s.alloc());
-  STC_TRY(original.save(s, d));
-  Vec<KeyedQuad> input(s.alloc()), output(s.alloc());
-  STC_TRY(sorted_quads(s, input, d));
-  // The input surface, for placing the nodes of a changed boundary on it: the snapshot's.
-  const uint32_t input_nodes = static_cast<uint32_t>(s.node_xyz.size());
-  Counter counter;
-  counter.host = &o.wedge;
-  counter.rep = &r;
-  WedgeOptions wo = o.wedge;
-  wo.on_step = &Counter::on_step;
-  wo.user = &counter;
-
-  Vec<Wedge> ws(s.alloc());
-  STC_TRY(find_wedges(s, ws, d));
-  r.wedges = static_cast<uint32_t>(ws.size());
-  const auto fail_restored = [&](Status st) {
-    Diag scratch;
-    if (original.restore(s, scratch) != Status::ok)
-      return d.fail(Status::out_of_memory, "%s", scratch.message());
-    return st;
-  };
-  // Each resolution removes at least the wedge it starts from; the bound is only a guard.
-  for (uint32_t guard = 0; !ws.empty(); ++guard) {
-    if (guard > 4 * r.wedges + 4)
-      return fail_restored(d.fail(Status::wedge_stuck,
-                                  "wedge resolution did not finish: %zu wedges left after %u "
-                                  "resolutions", ws.size(), guard));
-    // The first wedge (in hex order) that resolves; a wedge that cannot go first may go once
-    // another has gone. When none does, the first one's failure is reported.
-    Status first_failure = Status::ok;
-    Diag first_diag;
-    Wedge first_wedge;
-    bool done = false;
-    for (size_t k = 0; k < ws.size() && !done; ++k) {
-      const Wedge w = ws[k];
-      const Status st = resolve_one(s, w, o, wo, r, d);
-      if (st == Status::ok) {
-        done = true;
-        break;
-      }
-      if (st == Status::out_of_memory) return fail_restored(st);
-      if (first_failure == Status::ok) {
-        first_failure = st;
-        first_wedge = w;
-        first_diag.fail(st, "%s", d.message());
-      }
-      d.clear();
-    }
-    if (!done) {
-      d.fail(first_failure, "%s", first_diag.message());
-      d.prefix("resolving the wedge at hex %u (apex node %u, %s; none of the %zu wedges left "
-               "resolves): ",
-               first_wedge.hex.idx() + 1, first_wedge.apex.idx() + 1,
-               resolve_strategy_name(o.strategy), ws.size());
-      r.failed = first_wedge;
-      return fail_restored(first_failure);
-    }
-    STC_TRY(find_wedges(s, ws, d));
-  }
-
   if (o.remove_degree2) {
     // Face digons without a degree-2 2-cell are left by a crossed pair (two wedges meeting out
     // of line): its shared face shrinks to one edge, and two faces around it share two edges.
@@ -222,8 +205,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     r.degree2_found = before.two_cells;
     if (before.two_cells || before.face_digons > before.surface_digons) {
       uint32_t found = 0;
-      const Status st = remove_degree2(s, wo, &found, &r.pillows, d);
-      if (st != Status::ok) return fail_restored(st);
+      STC_TRY(remove_degree2(s, *cx.wo, &found, &r.pillows, d));
     }
     Degree2Count after;
     STC_TRY(count_degree2(s, after, d));
@@ -231,7 +213,9 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   }
   // The surface against the input (before compaction renumbers nodes; merged nodes keep an
   // input id): merge of two sorted lists.
+  Vec<KeyedQuad> output(s.alloc());
   STC_TRY(sorted_quads(s, output, d));
+  const Vec<KeyedQuad>& input = *cx.input;
   size_t i = 0, j = 0;
   while (i < input.size() || j < output.size()) {
     if (j == output.size() || (i < input.size() && input[i].key < output[j].key)) {
@@ -249,6 +233,10 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       ++j;
     }
   }
+  // A surface-preserving resolution is only one that leaves every input quad.
+  if (o.preserve_surface && !r.changes.empty())
+    return d.fail(Status::unsupported, "resolving the wedges this way changes the surface (%u "
+                  "input quads removed, %u added)", r.quads_removed, r.quads_added);
   // Node ids below input_nodes are still the nodes they were (the operations append nodes and
   // merge into kept ids; only compaction renumbers), so the changed boundary can be put on the
   // input surface now: kept input nodes exactly where they were, the others projected.
@@ -257,40 +245,457 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     Vec<Hex8> live(s.alloc());
     for (HexId h : s.hex_nodes.ids())
       if ((s.hex_flags[h] & kHexAlive) && !live.push_back(s.hex_nodes[h]))
-        return fail_restored(d.fail(Status::out_of_memory, "out of memory listing hexes"));
-    const Status st = geom::place_on_input_surface(s.node_xyz, s.quad_nodes, &live, input_nodes,
-                                                   original.node_xyz(), original.quad_nodes(),
-                                                   geom::SurfacePlaceOptions(), pr, d);
-    if (st != Status::ok) return fail_restored(st);
+        return d.fail(Status::out_of_memory, "out of memory listing hexes");
+    STC_TRY(geom::place_on_input_surface(s.node_xyz, s.quad_nodes, &live, cx.input_nodes,
+                                         cx.original->node_xyz(), cx.original->quad_nodes(),
+                                         geom::SurfacePlaceOptions(), pr, d));
     r.surface_nodes_restored = pr.restored;
     r.surface_nodes_placed = pr.placed;
   }
-  {
-    const Status st = compact_stc(s, d);
-    if (st != Status::ok) return fail_restored(st);
-  }
-  {
-    const Status st = check_stc(s, o.remove_degree2 ? uint32_t(kCheckStrict) : 0u, d);
-    if (st != Status::ok) {
-      d.prefix("after wedge resolution: ");
-      return fail_restored(st);
+  STC_TRY(compact_stc(s, d));
+  const Status st = check_stc(s, o.remove_degree2 ? uint32_t(kCheckStrict) : 0u, d);
+  if (st != Status::ok) d.prefix("after wedge resolution: ");
+  return st;
+}
+
+// The one-at-a-time pass: the first wedge (in hex order) that resolves by resolve_one goes, then
+// the next. On failure s may hold the wedges that went; r.failed names the one reported.
+Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
+                       ResolutionReport& r, Diag& d) {
+  Vec<Wedge> ws(s.alloc());
+  STC_TRY(find_wedges(s, ws, d));
+  // Each resolution removes at least the wedge it starts from; the bound is only a guard.
+  for (uint32_t guard = 0; !ws.empty(); ++guard) {
+    if (guard > 4 * r.wedges + 4)
+      return d.fail(Status::wedge_stuck,
+                    "wedge resolution did not finish: %zu wedges left after %u resolutions",
+                    ws.size(), guard);
+    // A wedge that cannot go first may go once another has gone. When none does, the first
+    // one's failure is reported.
+    Status first_failure = Status::ok;
+    Diag first_diag;
+    Wedge first_wedge;
+    bool done = false;
+    for (size_t k = 0; k < ws.size() && !done; ++k) {
+      const Wedge w = ws[k];
+      const Status st = resolve_one(s, w, o, wo, r, d);
+      if (st == Status::ok) {
+        done = true;
+        break;
+      }
+      if (st == Status::out_of_memory) return st;
+      if (first_failure == Status::ok) {
+        first_failure = st;
+        first_wedge = w;
+        first_diag.fail(st, "%s", d.message());
+      }
+      d.clear();
     }
+    if (!done) {
+      d.fail(first_failure, "%s", first_diag.message());
+      d.prefix("resolving the wedge at hex %u (apex node %u, %s; none of the %zu wedges left "
+               "resolves): ",
+               first_wedge.hex.idx() + 1, first_wedge.apex.idx() + 1,
+               resolve_strategy_name(o.strategy), ws.size());
+      r.failed = first_wedge;
+      return first_failure;
+    }
+    STC_TRY(find_wedges(s, ws, d));
+  }
+  return Status::ok;
+}
+
+// ---- The knot search -------------------------------------------------------------------------
+//
+// Wedges glued to each other (a knot: one wedge's base face a side face of another, two wedges
+// whose collapse would glue a hex to itself or pinch the surface) are often resolvable only by
+// interleaving single steps of different wedges: a drive of one moves its side faces off the
+// other's base chord, after which that one collapses. The search tries, depth first with an
+// iteratively deepened bound on the steps, every wedge and every operation for it (collapse one
+// hex, open the blade on the surface, drive straight, left, right or by another candidate),
+// each step validated and undone when the path below it fails; a state with no wedge left is a
+// success only if finish_resolution accepts it. Bounded by a count of steps tried.
+
+enum class MoveKind : uint8_t {
+  open = 0, collapse = 1, drive = 2, pillow_hex = 3, pillow_surface = 4, collapse_pair = 5
+};
+
+struct Move {
+  MoveKind kind = MoveKind::collapse;
+  uint8_t rank = 0;  // tried in rank order, then in order of listing
+  Wedge w;
+  DriveCandidate c;
+  HexId pillow;  // pillow_hex: the hex a collapse of w would glue to itself
+  Wedge w2;      // collapse_pair: the other wedge
+};
+
+constexpr uint32_t kMaxMoves = 64;
+constexpr uint32_t kDrivesPerWedge = 4;
+constexpr uint32_t kMaxPillows = 2;
+
+struct MoveList {
+  uint32_t n = 0;
+  Move m[kMaxMoves];
+  void add(const Move& x) {
+    if (n < kMaxMoves) m[n++] = x;
+  }
+};
+
+// An order-free hash of the state (live hexes by their sorted corners and wedge flag): states
+// reached by the same steps in another order (collapses keep node ids) are expanded once per
+// bound.
+uint64_t state_hash(const Stc& s) {
+  uint64_t key = 0;
+  for (HexId h : s.hex_nodes.ids()) {
+    if (!(s.hex_flags[h] & kHexAlive)) continue;
+    uint32_t c[8];
+    for (int k = 0; k < 8; ++k) c[k] = s.hex_nodes[h].n[k].idx();
+    std::sort(c, c + 8);
+    uint64_t x = (s.hex_flags[h] & kHexWedge) ? 0x51ed27a3c9f1b4e5ull : 0x9e3779b97f4a7c15ull;
+    for (uint32_t v : c) x = (x ^ v) * 0x100000001b3ull;
+    key += x ^ (x >> 29);
+  }
+  return key ^ (uint64_t(s.quad_nodes.size()) << 48);
+}
+
+class KnotSearch {
+ public:
+  KnotSearch(Stc& s, const Context& cx, ResolutionReport& r, uint32_t trials)
+      : s_(s), cx_(cx), r_(r), trials_left_(trials), seen_(s.alloc()) {}
+
+  // Searches with step bounds 1, 2, ... up to max_depth while trials are left. *found: the
+  // wedges are gone and finish_resolution succeeded (s is the finished mesh).
+  Status run(uint32_t max_depth, bool* found, Diag& d) {
+    *found = false;
+    for (uint32_t limit = 1; limit <= max_depth && trials_left_ > 0 && !*found; ++limit) {
+      seen_.clear();
+      STC_TRY(expand(0, limit, found, d));
+    }
+    return Status::ok;
+  }
+  uint32_t trials_used(uint32_t budget) const { return budget - trials_left_; }
+
+ private:
+  Status moves(MoveList& ml, Diag& d) {
+    ml.n = 0;
+    Vec<Wedge> ws(s_.alloc());
+    STC_TRY(find_wedges(s_, ws, d));
+    const ResolveOptions& o = *cx_.o;
+    const bool doublets = o.policy.allow_doublets || o.retry_with_doublets;
+    // Two wedges glued across a side pair go together (collapse_wedge_pair; it refuses others).
+    if (o.strategy != ResolveStrategy::drive_only)
+      for (size_t i = 0; i < ws.size(); ++i)
+        for (size_t j = i + 1; j < ws.size(); ++j) {
+          const Link l = s_.link[half_face(ws[i].hex, ws[i].sides[0])];
+          const Link l2 = s_.link[half_face(ws[i].hex, ws[i].sides[2])];
+          const bool touch = (l.is_half_face() && hex_of(l.half_face()) == ws[j].hex) ||
+                             (l2.is_half_face() && hex_of(l2.half_face()) == ws[j].hex);
+          if (!touch) continue;
+          Move m;
+          m.kind = MoveKind::collapse_pair;
+          m.rank = 1;
+          m.w = ws[i];
+          m.w2 = ws[j];
+          ml.add(m);
+        }
+    for (const Wedge& w : ws) {
+      if (o.strategy != ResolveStrategy::drive_only) {
+        // A collapse that reaches the surface or meets another wedge ends a wedge: first.
+        const Link ly = s_.link[half_face(w.hex, w.base_face)];
+        const bool ends = ly.is_quad() ||
+                          (ly.is_half_face() && (s_.hex_flags[hex_of(ly.half_face())] & kHexWedge));
+        Move m;
+        m.kind = MoveKind::collapse;
+        m.rank = ends ? 0 : 1;
+        m.w = w;
+        ml.add(m);
+      }
+      if (o.strategy == ResolveStrategy::collapse_only) continue;
+      DriveCandidates c;
+      Diag scratch;
+      if (drive_candidates(s_, w, c, scratch) != Status::ok) continue;
+      if (c.can_open && (!c.open_doublet || doublets)) {
+        Move m;
+        m.kind = MoveKind::open;
+        m.rank = c.open_doublet ? 3 : 0;
+        m.w = w;
+        ml.add(m);
+      }
+      // The policy's direction, the other two, then the other candidates; doublets last.
+      int32_t order[kMaxDriveCandidates + 3];
+      uint32_t no = 0;
+      const int32_t named[3] = {
+          o.policy.direction == DriveDirection::left    ? c.left
+          : o.policy.direction == DriveDirection::right ? c.right : c.straight,
+          c.left, c.right};
+      order[no++] = named[0];
+      order[no++] = c.straight;
+      order[no++] = named[1];
+      order[no++] = named[2];
+      for (uint32_t k = 0; k < c.count; ++k) order[no++] = int32_t(k);
+      uint32_t used = 0;
+      bool taken[kMaxDriveCandidates] = {};
+      for (int pass = 0; pass < 2; ++pass)
+        for (uint32_t i = 0; i < no && used < kDrivesPerWedge; ++i) {
+          const int32_t k = order[i];
+          if (k < 0 || taken[k] || c.c[k].doublet != (pass == 1)) continue;
+          if (pass == 1 && !doublets) continue;
+          taken[k] = true;
+          ++used;
+          Move m;
+          m.kind = MoveKind::drive;
+          m.rank = pass == 1 ? 3 : 2;
+          m.w = w;
+          m.c = c.c[k];
+          ml.add(m);
+        }
+    }
+    // Pillows, last and at most kMaxPillows on a path: the hex a collapse would glue to itself
+    // (its two faces then lie on two pillow hexes), and a layer under the whole surface (no
+    // collapse then pinches the surface: no node of the old hexes is on it).
+    if (pillows_ < kMaxPillows && o.strategy != ResolveStrategy::drive_only) {
+      for (const Wedge& w : ws)
+        for (int pair = 0; pair < 2; ++pair) {
+          const Link l1 = s_.link[half_face(w.hex, w.sides[2 * pair])];
+          const Link l2 = s_.link[half_face(w.hex, w.sides[2 * pair + 1])];
+          if (!l1.is_half_face() || !l2.is_half_face()) continue;
+          const HexId h = hex_of(l1.half_face());
+          if (h != hex_of(l2.half_face()) || h == w.hex) continue;
+          bool dup = false;
+          for (uint32_t i = 0; i < ml.n; ++i) dup |= ml.m[i].kind == MoveKind::pillow_hex && ml.m[i].pillow == h;
+          if (dup) continue;
+          Move m;
+          m.kind = MoveKind::pillow_hex;
+          m.rank = 4;
+          m.w = w;
+          m.pillow = h;
+          ml.add(m);
+        }
+      Move m;
+      m.kind = MoveKind::pillow_surface;
+      m.rank = 5;
+      ml.add(m);
+    }
+    // Stable by rank.
+    for (uint32_t i = 1; i < ml.n; ++i)  // insertion sort: stable, allocates nothing
+      for (uint32_t j = i; j > 0 && ml.m[j].rank < ml.m[j - 1].rank; --j) {
+        const Move t = ml.m[j];
+        ml.m[j] = ml.m[j - 1];
+        ml.m[j - 1] = t;
+      }
+    return Status::ok;
   }
 
-  if (o.preserve_surface && !r.changes.empty()) {
+  Status apply(const Move& m, uint32_t depth, WedgeStep& step, Diag& d) {
+    step = WedgeStep{};
+    step.index = depth;
+    switch (m.kind) {
+      case MoveKind::open: return open_face(s_, m.w, *cx_.wo, step, d);
+      case MoveKind::collapse: return collapse_wedge(s_, m.w, *cx_.wo, step, d);
+      case MoveKind::drive: return drive_wedge(s_, m.w, m.c, *cx_.wo, step, d);
+      case MoveKind::pillow_hex: return pillow_hex(s_, m.pillow, *cx_.wo, step, d);
+      case MoveKind::collapse_pair: return collapse_wedge_pair(s_, m.w, m.w2, *cx_.wo, step, d);
+      case MoveKind::pillow_surface: {
+        Vec<HexId> all(s_.alloc());
+        for (HexId h : s_.hex_nodes.ids())
+          if ((s_.hex_flags[h] & kHexAlive) && !all.push_back(h))
+            return d.fail(Status::out_of_memory, "out of memory listing hexes");
+        return pillow_hexes(s_, all.data(), all.size(), *cx_.wo, step, d);
+      }
+    }
+    return Status::invalid_argument;
+  }
+
+  // Whether this state (hash) was expanded with at least `left` steps to go in this bound.
+  bool seen(uint64_t h, uint32_t left) {
+    for (size_t i = 0; i < seen_.size(); i += 2)
+      if (seen_[i] == h) {
+        if (seen_[i + 1] >= left) return true;
+        seen_[i + 1] = left;
+        return false;
+      }
+    (void)(seen_.push_back(h) && seen_.push_back(left));
+    return false;
+  }
+
+  Status expand(uint32_t depth, uint32_t limit, bool* found, Diag& d) {
+    if (count_wedge_hexes(s_) == 0) {
+      StcSnapshot leaf(s_.alloc());
+      STC_TRY(leaf.save(s_, d));
+      Diag why;
+      Status st = finish_resolution(s_, cx_, r_, why);
+      // Degree-2 2-cells with no column segment to pillow (a surface face across every one):
+      // a layer under the whole surface makes those faces interior, then the removal again.
+      if (st == Status::unsupported && cx_.o->remove_degree2 && pillows_ < kMaxPillows &&
+          trials_left_ > 0) {
+        STC_TRY(leaf.restore(s_, d));
+        --trials_left_;
+        WedgeStep step;
+        Diag scratch;
+        Move m;
+        m.kind = MoveKind::pillow_surface;
+        st = apply(m, 0, step, scratch);
+        if (st == Status::ok) {
+          ++r_.pillows_before;
+          why.clear();
+          st = finish_resolution(s_, cx_, r_, why);
+          if (st != Status::ok && st != Status::out_of_memory) --r_.pillows_before;
+        }
+      }
+      if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      *found = st == Status::ok;
+      return Status::ok;
+    }
+    if (depth >= limit || trials_left_ == 0) return Status::ok;
+    if (seen(state_hash(s_), limit - depth)) return Status::ok;
+    MoveList ml;
+    {
+      // A state whose wedges cannot be listed is a dead end, not the answer.
+      Diag why;
+      const Status st = moves(ml, why);
+      if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      if (st != Status::ok) return Status::ok;
+    }
+    if (ml.n == 0) return Status::ok;
+    StcSnapshot here(s_.alloc());
+    STC_TRY(here.save(s_, d));
+    const Counts counts = counts_of(r_);
+    const uint32_t hexes = count_live_hexes(s_), wedges = count_wedge_hexes(s_);
+    for (uint32_t i = 0; i < ml.n && trials_left_ > 0; ++i) {
+      const Move& m = ml.m[i];
+      --trials_left_;
+      WedgeStep step;
+      Diag why;
+      const Status st = apply(m, depth, step, why);
+      if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      if (st != Status::ok) continue;  // refused or undone: nothing changed
+      const bool pillow = m.kind == MoveKind::pillow_hex || m.kind == MoveKind::pillow_surface;
+      if (pillow) {
+        ++pillows_;
+        ++r_.pillows_before;
+      } else {
+        // The wedges this step removed (a meet or a pair: two).
+        const uint32_t after = count_wedge_hexes(s_);
+        const uint32_t gone = wedges > after ? wedges - after : 0;
+        if (m.kind == MoveKind::open) r_.driven += gone;
+        else if (m.kind == MoveKind::collapse && gone == 2) {
+          ++r_.collapsed;
+          ++r_.met;
+        } else r_.collapsed += gone;
+      }
+      r_.hexes_delta += int32_t(count_live_hexes(s_)) - int32_t(hexes);
+      STC_TRY(expand(depth + 1, limit, found, d));
+      if (*found) return Status::ok;
+      if (pillow) --pillows_;
+      set_counts(r_, counts);
+      STC_TRY(here.restore(s_, d));
+    }
+    return Status::ok;
+  }
+
+  Stc& s_;
+  const Context& cx_;
+  ResolutionReport& r_;
+  uint32_t trials_left_;
+  uint32_t pillows_ = 0;  // on the current path
+  Vec<uint64_t> seen_;  // (hash, steps left) pairs
+};
+
+}  // namespace
+
+Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d) {
+  r.wedges = r.collapsed = r.driven = r.met = r.drives_undone = r.steps = 0;
+  memset(r.cases, 0, sizeof r.cases);
+  r.degree2_max = r.degree2_found = r.degree2_removed = r.pillows = 0;
+  r.quads_removed = r.quads_added = r.quads_collapsed = r.quads_opened = 0;
+  r.hexes_delta = 0;
+  r.surface_nodes_restored = r.surface_nodes_placed = 0;
+  r.search_trials = r.pillows_before = 0;
+  r.searched = false;
+  r.changes.clear();
+  r.failed = Wedge{};
+  if (!s.dual_valid) STC_TRY(build_wedge_dual(s, d));
+  StcSnapshot original(s.alloc());
+  STC_TRY(original.save(s, d));
+  Vec<KeyedQuad> input(s.alloc());
+  STC_TRY(sorted_quads(s, input, d));
+  Context cx;
+  cx.o = &o;
+  cx.original = &original;
+  cx.input = &input;
+  // The input surface, for placing the nodes of a changed boundary on it: the snapshot's.
+  cx.input_nodes = static_cast<uint32_t>(s.node_xyz.size());
+  Counter counter;
+  counter.host = &o.wedge;
+  counter.rep = &r;
+  WedgeOptions wo = o.wedge;
+  wo.on_step = &Counter::on_step;
+  wo.user = &counter;
+  cx.wo = &wo;
+  {
+    Vec<Wedge> ws(s.alloc());
+    STC_TRY(find_wedges(s, ws, d));
+    r.wedges = static_cast<uint32_t>(ws.size());
+  }
+  const auto restore_original = [&]() {
+    Diag scratch;
+    if (original.restore(s, scratch) != Status::ok)
+      return d.fail(Status::out_of_memory, "%s", scratch.message());
+    return Status::ok;
+  };
+
+  // One wedge at a time first (its results are kept as they were before the knot search).
+  Status st = resolve_in_turn(s, o, wo, r, d);
+  bool surface_refused = false;  // resolved, but changing a surface that must be preserved
+  if (st == Status::ok) {
+    st = finish_resolution(s, cx, r, d);
+    if (st == Status::ok) return Status::ok;
+    surface_refused = o.preserve_surface && !r.changes.empty();
+  }
+  if (st == Status::out_of_memory) {
+    STC_TRY(restore_original());
+    return st;
+  }
+  // It failed: the knot search from the start.
+  Diag first;
+  first.fail(st, "%s", d.message());
+  const Wedge failed = r.failed;
+  const uint32_t removed = r.quads_removed, added = r.quads_added;
+  STC_TRY(restore_original());
+  if (o.search_trials > 0 && r.wedges > 0) {
+    r.searched = true;
+    set_counts(r, Counts{});
+    KnotSearch ks(s, cx, r, o.search_trials);
+    bool found = false;
+    d.clear();
+    const Status ss = ks.run(o.search_depth ? o.search_depth : 4 * r.wedges + 4, &found, d);
+    r.search_trials = ks.trials_used(o.search_trials);
+    if (ss != Status::ok) {
+      STC_TRY(restore_original());
+      return ss;
+    }
+    if (found) return Status::ok;
+    STC_TRY(restore_original());
+  }
+  r.failed = failed;
+  d.clear();
+  if (surface_refused) {
+    r.quads_removed = removed;
+    r.quads_added = added;
     Vec<Wedge> orig(s.alloc());
-    const Status st = original.restore(s, d);
-    if (st != Status::ok) return st;
     STC_TRY(find_wedges(s, orig, d));
     char names[400];
     name_wedges(orig, names, sizeof names);
-    const uint32_t removed = r.quads_removed, added = r.quads_added;
     return d.fail(Status::unsupported,
                   "the surface must be preserved, but resolving the %zu wedges changes it (%u "
-                  "input quads removed, %u added; no surface-preserving resolution was found):%s",
-                  orig.size(), removed, added, names);
+                  "input quads removed, %u added; no surface-preserving resolution was found, %u "
+                  "knot search trials):%s",
+                  orig.size(), removed, added, r.search_trials, names);
   }
-  return Status::ok;
+  d.fail(first.code(), "%s", first.message());
+  if (r.searched)
+    d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);
+  return first.code();
 }
 
 }  // namespace stc

@@ -229,6 +229,17 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // glued across a side face.
 Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& step, Diag& d);
 
+// Collapses two wedges glued to each other across a side pair (the two faces sharing a blade
+// edge of w1 lie on two faces of w2 sharing one of its blade edges: collapsing either alone
+// would glue the other to itself) at once: both hexes go, the shared faces with them; each
+// wedge's other side pair is glued as collapse_wedge glues it and its base diagonal merged. A
+// base face on the surface loses its quad; an interior one makes the previous hex a wedge
+// (step.next, then step.second). step.resolved when both bases were surface quads. Refused
+// (invalid_argument, nothing changed) as collapse_wedge refuses; unsupported when the wedges are
+// glued across a third face or a base chord goes on into a wedge.
+Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const WedgeOptions& o,
+                           WedgeStep& step, Diag& d);
+
 // A resolution (collapse or drive repeated until the surface): totals.
 struct ResolveReport {
   uint32_t steps = 0;
@@ -352,8 +363,9 @@ Status count_degree2(const Stc& s, Degree2Count& out, Diag& d, bool with_digons 
 // Pillows the set of hexes (Mitchell & Tautges): every node on the set's boundary gets an inner
 // copy (half way toward the set's hexes' centres) used by the set, and one new hex joins each
 // boundary face of the set to its copy: a new closed sheet around the set. Every edge of the
-// boundary gains one hex around it; the surface is unchanged. Not for wedges; the set's boundary
-// must be a closed surface (each edge in two boundary faces).
+// boundary gains one hex around it; the surface is unchanged. A wedge in the set stays a wedge
+// (its open z face is no boundary face) on the inner copies; the set's boundary must be a closed
+// surface (each edge in two boundary faces), and the result is validated as every step is.
 Status pillow_hexes(Stc& s, const HexId* set, size_t n, const WedgeOptions& o, WedgeStep& step,
                     Diag& d);
 Status pillow_hex(Stc& s, HexId h, const WedgeOptions& o, WedgeStep& step, Diag& d);
@@ -400,6 +412,15 @@ struct ResolveOptions {
   // When the boundary changed: its input nodes go back to their input coordinates exactly and
   // its new nodes onto the input surface (geom::place_on_input_surface), before compaction.
   bool place_surface_nodes = true;
+  // When resolving the wedges one at a time fails (a knot: wedges glued to each other), the
+  // knot search (resolve.cpp) from the start: single steps of any wedge (collapse, open, drive
+  // by any of up to four candidates), depth first with the bound on steps deepened from 1 to
+  // search_depth (0: four a wedge plus four), each step validated as o.wedge says and undone
+  // when the path fails; a path ends when no wedge is left and the rest of the resolution
+  // (degree-2 removal, the strict check, preserve_surface) succeeds. search_trials bounds the
+  // steps tried (0: no search); it counts work, not time.
+  uint32_t search_trials = 2000;
+  uint32_t search_depth = 0;
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
@@ -428,13 +449,18 @@ struct ResolutionReport {
   // Nodes of the changed boundary put back on the input surface (place_surface_nodes): input
   // nodes the operations had moved, restored exactly; other boundary nodes, projected.
   uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
+  bool searched = false;         // one at a time failed and the knot search ran
+  uint32_t search_trials = 0;    // steps the knot search tried
+  uint32_t pillows_before = 0;   // pillows on the knot search's path (a hex, or the whole
+                                 // volume under its surface), before the wedges moved on
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
 };
 
 // Resolves every wedge of s (find_wedges, in hex order, one at a time), then removes degree-2
-// 2-cells and interior face digons, compacts s (ids renumbered) and checks it strictly. On
-// failure s is as it was.
+// 2-cells and interior face digons, compacts s (ids renumbered) and checks it strictly. When
+// that fails, the knot search (o.search_trials) starts again from s as it was. On failure s is
+// as it was, and the message is that of the one-at-a-time pass.
 Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d);
 
 // ---- Coarsening and refining a completed mesh (refine_coarsen.cpp) ------------------------------
