@@ -197,7 +197,9 @@ TEST_CASE("knots: more knots resolved by the search, and the same result every t
     uint32_t wedges, hexes_before, hexes_after;
   };
   // First closings that no one-at-a-time order resolves.
-  const Case cases[] = {{"c3_F10_00000.obj", 4, 5, 2}, {"c3_F12_00003.obj", 4, 5, 3}};
+  const Case cases[] = {{"c3_F10_00000.obj", 4, 5, 2},
+                        {"c3_F12_00003.obj", 4, 5, 3},
+                        {"c3_F12_00009.obj", 4, 6, 2}};
   for (const Case& c : cases) {
     CAPTURE(c.name);
     Stc s;

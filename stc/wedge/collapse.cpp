@@ -1115,6 +1115,188 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
   return finish_wedge_step(s, snap, o, step, d);
 }
 
+Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions& o,
+                           WedgeStep& step, Diag& d) {
+  constexpr size_t kMax = 8;
+  if (n < 2 || n > kMax)
+    return d.fail(Status::invalid_argument, "collapse_wedge_knot: %zu wedges (2 to %zu)", n, kMax);
+  Wedge w[kMax];
+  for (size_t i = 0; i < n; ++i) {
+    STC_TRY(describe_wedge(s, ws[i].hex, ws[i].z_face, w[i], d));
+    for (size_t j = 0; j < i; ++j)
+      if (w[j].hex == w[i].hex)
+        return d.fail(Status::invalid_argument, "collapse_wedge_knot: hex %u given twice",
+                      w[i].hex.idx() + 1);
+  }
+  auto in_knot = [&](Link l) {
+    if (!l.is_half_face()) return -1;
+    for (size_t i = 0; i < n; ++i)
+      if (hex_of(l.half_face()) == w[i].hex) return int(i);
+    return -1;
+  };
+  // Side faces: each is paired with its partner in the wedge (a-b, c-d) and linked across. The
+  // paths that alternate the two from a face outside the knot end at another outside face: those
+  // two are glued (what collapsing the wedges one after another would glue); closed paths go.
+  HalfFaceId side[kMax * 4];
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 4; ++k) side[4 * i + k] = half_face(w[i].hex, w[i].sides[k]);
+  const size_t ns = 4 * n;
+  auto side_index = [&](HalfFaceId hf) -> int {
+    for (size_t k = 0; k < ns; ++k)
+      if (side[k] == hf) return int(k);
+    return -1;
+  };
+  Link ends[kMax * 4][2];
+  size_t nglue = 0;
+  bool done[kMax * 4] = {};
+  char why[200];
+  for (size_t k = 0; k < ns; ++k) {
+    if (done[k]) continue;
+    const Link out = s.link[side[k]];
+    if (in_knot(out) >= 0) continue;  // starts only from outside links
+    // Walk: partner, across, partner, ... until an outside link.
+    size_t cur = k;
+    done[cur] = true;
+    Link end = Link::open();
+    for (size_t guard = 0; guard <= ns; ++guard) {
+      const size_t partner = cur ^ 1u;  // a(0)-b(1), c(2)-d(3)
+      done[partner] = true;
+      const Link l = s.link[side[partner]];
+      if (in_knot(l) < 0) {
+        end = l;
+        break;
+      }
+      const int next = side_index(l.half_face());
+      if (next < 0)
+        return d.fail(Status::unsupported,
+                      "collapse_wedge_knot: a side of the wedge at hex %u lies on a non-side face "
+                      "of the knot (a base or z face): not handled",
+                      w[partner / 4].hex.idx() + 1);
+      cur = size_t(next);
+      done[cur] = true;
+    }
+    if (!can_glue(HexId(), out, end, why, sizeof why))
+      return d.fail(Status::invalid_argument, "collapse_wedge_knot: %s", why);
+    ends[nglue][0] = out;
+    ends[nglue][1] = end;
+    ++nglue;
+  }
+  // Bases: outside (a surface quad, or the previous hex, which becomes a wedge) or the base of
+  // another wedge of the knot (the two meet and both faces go).
+  Link ly[kMax];
+  NodeId y0[kMax], y2[kMax];
+  for (size_t i = 0; i < n; ++i) {
+    ly[i] = s.link[half_face(w[i].hex, w[i].base_face)];
+    const int j = in_knot(ly[i]);
+    if (ly[i].is_open() ||
+        (j >= 0 && local_face(ly[i].half_face()) != w[size_t(j)].base_face))
+      return d.fail(Status::unsupported,
+                    "collapse_wedge_knot: the base face of the wedge at hex %u is open or lies on "
+                    "a side of the knot: not handled", w[i].hex.idx() + 1);
+    if (j < 0 && ly[i].is_half_face() && (s.hex_flags[hex_of(ly[i].half_face())] & kHexWedge))
+      return d.fail(Status::unsupported,
+                    "collapse_wedge_knot: the base chord of the wedge at hex %u goes on into a "
+                    "wedge outside the knot: not handled", w[i].hex.idx() + 1);
+    uint8_t zc[4], yc[4];
+    wedge_corners(w[i], zc, yc);
+    y0[i] = s.hex_nodes[w[i].hex].n[yc[0]];
+    y2[i] = s.hex_nodes[w[i].hex].n[yc[2]];
+  }
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (ly[i].is_half_face() && ly[j].is_half_face() && in_knot(ly[i]) < 0 &&
+          hex_of(ly[i].half_face()) == hex_of(ly[j].half_face()))
+        return d.fail(Status::unsupported,
+                      "collapse_wedge_knot: two base chords go on into hex %u: not handled",
+                      hex_of(ly[i].half_face()).idx() + 1);
+  const uint32_t index = step.index;
+  step = WedgeStep{};
+  step.index = index;
+  step.op = WedgeOp::collapse_wedge;
+  step.hex = w[0].hex;
+  step.node_a = y0[0];
+  step.node_b = y2[0];
+  Vec<uint8_t> surf(s.alloc());
+  STC_TRY(surface_node_mask(s, surf, d));
+  for (size_t i = 0; i < n; ++i)
+    if (ly[i].is_quad()) {
+      const QuadId q = ly[i].quad();
+      const Quad4& qd = s.quad_nodes[q];
+      uint32_t k = 0;
+      while (k < 4 && qd.n[k] != y0[i]) ++k;
+      if (k == 4)
+        return d.fail(Status::invalid_argument, "collapse_wedge_knot: quad %u lost a corner", q.idx() + 1);
+      if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why))
+        return d.fail(Status::invalid_argument,
+                      "collapse_wedge_knot at hex %u (reaching the surface): %s", w[i].hex.idx() + 1, why);
+      if (!step.quad.valid()) {
+        step.quad = q;
+        STC_TRY(predict_loop_case(s, q, k & 1u, &step.loop_case, d));
+      }
+    }
+  StcSnapshot snap(s.alloc());
+  STC_TRY(snap.save(s, d));
+  for (size_t g = 0; g < nglue; ++g) glue(s, ends[g][0], ends[g][1]);
+  for (size_t i = 0; i < n; ++i) kill_hex(s, w[i].hex);
+  // The base diagonals merged, each through the merges before it.
+  NodeId from[kMax], to[kMax];
+  for (size_t i = 0; i < n; ++i) {
+    NodeId u = y0[i], v = y2[i];
+    for (size_t j = 0; j < i; ++j) {
+      if (u == from[j]) u = to[j];
+      if (v == from[j]) v = to[j];
+    }
+    if (!surf[u.idx()] && surf[v.idx()]) {
+      const NodeId t = u;
+      u = v;
+      v = t;
+    }
+    from[i] = v;
+    to[i] = u;
+    if (u == v) continue;
+    s.node_xyz[u] = merged_position(s, surf, u, v);
+    merge_nodes(s, u, v);
+    for (size_t j = 0; j < i; ++j)
+      if (to[j] == v) to[j] = u;
+  }
+  // Surface bases lose their quads (the higher ids first); interior ones open the next wedge.
+  QuadId qs[kMax];
+  size_t nq = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (ly[i].is_quad()) qs[nq++] = ly[i].quad();
+  for (size_t a = 1; a < nq; ++a)
+    for (size_t b = a; b > 0 && qs[b - 1] < qs[b]; --b) {
+      const QuadId t = qs[b];
+      qs[b] = qs[b - 1];
+      qs[b - 1] = t;
+    }
+  for (size_t k = 0; k < nq; ++k) {
+    s.quad_link[qs[k]] = HalfFaceId();
+    remove_quad(s, qs[k]);
+  }
+  Status st = Status::ok;
+  int made = 0;
+  for (size_t i = 0; i < n && st == Status::ok; ++i) {
+    if (!ly[i].is_half_face() || in_knot(ly[i]) >= 0) continue;
+    const HalfFaceId g = ly[i].half_face();
+    const HexId prev = hex_of(g);
+    s.link[g] = Link::open();
+    s.hex_flags[prev] |= kHexWedge;
+    Wedge nw;
+    st = describe_wedge(s, prev, local_face(g), nw, d);
+    if (made == 0) step.next = nw;
+    else if (made == 1) step.second = nw;
+    ++made;
+  }
+  if (st != Status::ok) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return st;
+  }
+  step.resolved = made == 0;
+  return finish_wedge_step(s, snap, o, step, d);
+}
+
 Status collapse_to_surface(Stc& s, const Wedge& w, const WedgeOptions& o, ResolveReport& r,
                            Diag& d) {
   r = ResolveReport{};

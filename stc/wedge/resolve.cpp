@@ -317,7 +317,8 @@ Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
 // success only if finish_resolution accepts it. Bounded by a count of steps tried.
 
 enum class MoveKind : uint8_t {
-  open = 0, collapse = 1, drive = 2, pillow_hex = 3, pillow_surface = 4, collapse_pair = 5
+  open = 0, collapse = 1, drive = 2, pillow_hex = 3, pillow_surface = 4, collapse_pair = 5,
+  collapse_knot = 6
 };
 
 struct Move {
@@ -327,18 +328,24 @@ struct Move {
   DriveCandidate c;
   HexId pillow;  // pillow_hex: the hex a collapse of w would glue to itself
   Wedge w2;      // collapse_pair: the other wedge
+  uint8_t knot_n = 0;  // collapse_knot: the knot's wedges
+  Wedge knot[8];
 };
 
 constexpr uint32_t kMaxMoves = 64;
 constexpr uint32_t kDrivesPerWedge = 4;
 constexpr uint32_t kMaxPillows = 2;
 
+// On the heap: a level holds up to kMaxMoves moves of a few hundred bytes each.
 struct MoveList {
-  uint32_t n = 0;
-  Move m[kMaxMoves];
+  explicit MoveList(Alloc& a) : v(a) {}
+  Vec<Move> v;
+  bool out_of_memory = false;
   void add(const Move& x) {
-    if (n < kMaxMoves) m[n++] = x;
+    if (v.size() < kMaxMoves && !v.push_back(x)) out_of_memory = true;
   }
+  uint32_t size() const { return static_cast<uint32_t>(v.size()); }
+  Move& operator[](uint32_t i) { return v[i]; }
 };
 
 // An order-free hash of the state (live hexes by their sorted corners and wedge flag): states
@@ -356,6 +363,16 @@ uint64_t state_hash(const Stc& s) {
     key += x ^ (x >> 29);
   }
   return key ^ (uint64_t(s.quad_nodes.size()) << 48);
+}
+
+// Whether wedge v lies across a side or the base of wedge w.
+bool touches(const Stc& s, const Wedge& w, const Wedge& v) {
+  if (w.hex == v.hex) return false;
+  for (int k = 0; k < 5; ++k) {
+    const Link l = s.link[half_face(w.hex, k < 4 ? w.sides[k] : w.base_face)];
+    if (l.is_half_face() && hex_of(l.half_face()) == v.hex) return true;
+  }
+  return false;
 }
 
 class KnotSearch {
@@ -377,7 +394,7 @@ class KnotSearch {
 
  private:
   Status moves(MoveList& ml, Diag& d) {
-    ml.n = 0;
+    ml.v.clear();
     Vec<Wedge> ws(s_.alloc());
     STC_TRY(find_wedges(s_, ws, d));
     const ResolveOptions& o = *cx_.o;
@@ -398,6 +415,41 @@ class KnotSearch {
           m.w2 = ws[j];
           ml.add(m);
         }
+    // Knots: wedges glued to each other across side or base faces (connected components of at
+    // least two), each collapsed at once (collapse_wedge_knot; it refuses what it cannot do).
+    Vec<uint8_t> knot_label_(s_.alloc());
+    if (o.strategy != ResolveStrategy::drive_only && ws.size() <= 64) {
+      if (!knot_label_.assign(ws.size(), uint8_t(0xff)))
+        return d.fail(Status::out_of_memory, "out of memory");
+      uint8_t labels = 0;
+      for (size_t i = 0; i < ws.size(); ++i) {
+        if (knot_label_[i] != 0xff) continue;
+        knot_label_[i] = labels;
+        size_t members = 1;
+        for (bool grew = true; grew;) {
+          grew = false;
+          for (size_t a = 0; a < ws.size(); ++a) {
+            if (knot_label_[a] != labels) continue;
+            for (size_t b = 0; b < ws.size(); ++b) {
+              if (knot_label_[b] != 0xff || !(touches(s_, ws[a], ws[b]) || touches(s_, ws[b], ws[a]))) continue;
+              knot_label_[b] = labels;
+              ++members;
+              grew = true;
+            }
+          }
+        }
+        if (members >= 2 && members <= 8) {
+          Move m;
+          m.kind = MoveKind::collapse_knot;
+          m.rank = 1;
+          m.w = ws[i];
+          for (size_t a = 0; a < ws.size(); ++a)
+            if (knot_label_[a] == labels) m.knot[m.knot_n++] = ws[a];
+          ml.add(m);
+        }
+        ++labels;
+      }
+    }
     for (const Wedge& w : ws) {
       if (o.strategy != ResolveStrategy::drive_only) {
         // A collapse that reaches the surface or meets another wedge ends a wedge: first.
@@ -462,7 +514,7 @@ class KnotSearch {
           const HexId h = hex_of(l1.half_face());
           if (h != hex_of(l2.half_face()) || h == w.hex) continue;
           bool dup = false;
-          for (uint32_t i = 0; i < ml.n; ++i) dup |= ml.m[i].kind == MoveKind::pillow_hex && ml.m[i].pillow == h;
+          for (uint32_t i = 0; i < ml.size(); ++i) dup |= ml[i].kind == MoveKind::pillow_hex && ml[i].pillow == h;
           if (dup) continue;
           Move m;
           m.kind = MoveKind::pillow_hex;
@@ -477,11 +529,12 @@ class KnotSearch {
       ml.add(m);
     }
     // Stable by rank.
-    for (uint32_t i = 1; i < ml.n; ++i)  // insertion sort: stable, allocates nothing
-      for (uint32_t j = i; j > 0 && ml.m[j].rank < ml.m[j - 1].rank; --j) {
-        const Move t = ml.m[j];
-        ml.m[j] = ml.m[j - 1];
-        ml.m[j - 1] = t;
+    if (ml.out_of_memory) return d.fail(Status::out_of_memory, "out of memory listing moves");
+    for (uint32_t i = 1; i < ml.size(); ++i)  // insertion sort: stable, allocates nothing
+      for (uint32_t j = i; j > 0 && ml[j].rank < ml[j - 1].rank; --j) {
+        const Move t = ml[j];
+        ml[j] = ml[j - 1];
+        ml[j - 1] = t;
       }
     return Status::ok;
   }
@@ -495,6 +548,7 @@ class KnotSearch {
       case MoveKind::drive: return drive_wedge(s_, m.w, m.c, *cx_.wo, step, d);
       case MoveKind::pillow_hex: return pillow_hex(s_, m.pillow, *cx_.wo, step, d);
       case MoveKind::collapse_pair: return collapse_wedge_pair(s_, m.w, m.w2, *cx_.wo, step, d);
+      case MoveKind::collapse_knot: return collapse_wedge_knot(s_, m.knot, m.knot_n, *cx_.wo, step, d);
       case MoveKind::pillow_surface: {
         Vec<HexId> all(s_.alloc());
         for (HexId h : s_.hex_nodes.ids())
@@ -514,7 +568,8 @@ class KnotSearch {
         seen_[i + 1] = left;
         return false;
       }
-    (void)(seen_.push_back(h) && seen_.push_back(left));
+    // Not recorded (out of memory): the state is only expanded again.
+    if (seen_.push_back(h) && !seen_.push_back(left)) seen_.pop_back();
     return false;
   }
 
@@ -548,7 +603,7 @@ class KnotSearch {
     }
     if (depth >= limit || trials_left_ == 0) return Status::ok;
     if (seen(state_hash(s_), limit - depth)) return Status::ok;
-    MoveList ml;
+    MoveList ml(s_.alloc());
     {
       // A state whose wedges cannot be listed is a dead end, not the answer.
       Diag why;
@@ -556,13 +611,13 @@ class KnotSearch {
       if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
       if (st != Status::ok) return Status::ok;
     }
-    if (ml.n == 0) return Status::ok;
+    if (ml.size() == 0) return Status::ok;
     StcSnapshot here(s_.alloc());
     STC_TRY(here.save(s_, d));
     const Counts counts = counts_of(r_);
     const uint32_t hexes = count_live_hexes(s_), wedges = count_wedge_hexes(s_);
-    for (uint32_t i = 0; i < ml.n && trials_left_ > 0; ++i) {
-      const Move& m = ml.m[i];
+    for (uint32_t i = 0; i < ml.size() && trials_left_ > 0; ++i) {
+      const Move& m = ml[i];
       --trials_left_;
       WedgeStep step;
       Diag why;
@@ -665,11 +720,15 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   if (o.search_trials > 0 && r.wedges > 0) {
     r.searched = true;
     set_counts(r, Counts{});
-    KnotSearch ks(s, cx, r, o.search_trials);
+    uint32_t trials = o.search_trials;
+    const uint32_t hexes = count_live_hexes(s);
+    if (o.search_work && hexes && o.search_work / hexes < trials)
+      trials = std::max(o.search_work / hexes, std::min(trials, 16u));
+    KnotSearch ks(s, cx, r, trials);
     bool found = false;
     d.clear();
     const Status ss = ks.run(o.search_depth ? o.search_depth : 4 * r.wedges + 4, &found, d);
-    r.search_trials = ks.trials_used(o.search_trials);
+    r.search_trials = ks.trials_used(trials);
     if (ss != Status::ok) {
       STC_TRY(restore_original());
       return ss;

@@ -240,6 +240,16 @@ Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& 
 Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const WedgeOptions& o,
                            WedgeStep& step, Diag& d);
 
+// Collapses a knot of 2 to 8 wedges glued to each other at once: every hex goes; the side faces,
+// paired in each wedge (a-b, c-d) and linked across, form paths between faces outside the knot,
+// whose two ends are glued (what collapsing the wedges one by one would glue), and closed paths
+// go; every base diagonal is merged; a base on the surface loses its quad, one on a hex outside
+// opens the next wedge (step.next, step.second: the first two), two bases facing each other go.
+// Validated like every step (refused or undone: nothing changed); unsupported when a side lies
+// on a base or a base on a side, or a base chord goes on into a wedge outside the knot.
+Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions& o,
+                           WedgeStep& step, Diag& d);
+
 // A resolution (collapse or drive repeated until the surface): totals.
 struct ResolveReport {
   uint32_t steps = 0;
@@ -418,9 +428,12 @@ struct ResolveOptions {
   // search_depth (0: four a wedge plus four), each step validated as o.wedge says and undone
   // when the path fails; a path ends when no wedge is left and the rest of the resolution
   // (degree-2 removal, the strict check, preserve_surface) succeeds. search_trials bounds the
-  // steps tried (0: no search); it counts work, not time.
+  // steps tried (0: no search); it counts work, not time. Each step costs about the hex count
+  // (validation), so on larger meshes the bound is search_work / hexes when that is smaller (at
+  // least 16).
   uint32_t search_trials = 2000;
   uint32_t search_depth = 0;
+  uint32_t search_work = 200000;
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
