@@ -1,6 +1,7 @@
 // Collapsing (paper Section 5): a face collapsed into a wedge (or two), a wedge collapsed along its
-// base chord one hex at a time until the surface, with the loop cases of Figure 14; plus the
-// wedge description, the validator of states holding wedges, and the surgery primitives.
+// base chord one hex at a time until the surface, with the loop cases of Figure 14, and pairs and
+// knots of wedges glued to each other collapsed at once; plus the wedge description, the
+// validator of states holding wedges, and the surgery primitives.
 #include <cstdio>
 #include <cstring>
 

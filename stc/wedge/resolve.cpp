@@ -1,5 +1,6 @@
 // Wedge resolution after weaving (paper Section 5): every wedge the weave left is driven or
-// collapsed to the surface, degree-2 2-cells are removed, and the surface changes are listed.
+// collapsed to the surface, one at a time or, for knots, by a bounded search over single steps;
+// degree-2 2-cells are removed, and the surface changes are listed.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
