@@ -424,7 +424,10 @@ struct ResolveOptions {
   bool place_surface_nodes = true;
   // When resolving the wedges one at a time fails (a knot: wedges glued to each other), the
   // knot search (resolve.cpp) from the start: single steps of any wedge (collapse, open, drive
-  // by any of up to four candidates), depth first with the bound on steps deepened from 1 to
+  // by any of up to four candidates), a glued pair or knot collapsed at once, and at most two
+  // pillows on a path (the hex a collapse would glue to itself, or the whole volume under its
+  // surface, also tried when degree-2 2-cells are left at the end), depth first with the bound
+  // on steps deepened from 1 to
   // search_depth (0: four a wedge plus four), each step validated as o.wedge says and undone
   // when the path fails; a path ends when no wedge is left and the rest of the resolution
   // (degree-2 removal, the strict check, preserve_surface) succeeds. search_trials bounds the
@@ -465,7 +468,7 @@ struct ResolutionReport {
   bool searched = false;         // one at a time failed and the knot search ran
   uint32_t search_trials = 0;    // steps the knot search tried
   uint32_t pillows_before = 0;   // pillows on the knot search's path (a hex, or the whole
-                                 // volume under its surface), before the wedges moved on
+                                 // volume under its surface), not those of remove_degree2
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
 };
