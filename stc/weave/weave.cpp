@@ -627,7 +627,6 @@ class Weaver {
   Vec<Op> plan_;
   uint64_t steps_ = 0, max_steps_ = 0;
   double estimate_ = 1;    // estimated hexes of all volumes, for the progress fraction
-  size_t hexes_before_ = 0;
   uint64_t next_progress_ = 0;
   EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
   Vec<double> est_;      // estimated hexes of each volume
