@@ -77,9 +77,12 @@ typedef struct stc_weave_report {
  * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current.
  * Unless options->resolve is STC_RESOLVE_NONE, every closing of a volume that forms wedges is
  * first resolved on a copy, and the weave keeps searching (within budgets that count work, not
- * time) while the wedges do not resolve; then the wedges of the closing kept are resolved. When
- * the boundary changes, its input nodes keep their input coordinates and its new nodes are put
- * on the input surface. */
+ * time) while the wedges do not resolve (a small volume is searched once more from a layer of
+ * hexes on its surface); then the wedges of the closing kept are resolved: one at a time, and,
+ * when wedges are glued to each other in knots, by a bounded search over single moves of any
+ * wedge. When the boundary changes, its input nodes keep their input coordinates and its new
+ * nodes are put on the input surface (stc_smooth then lets them slide on it); the context keeps
+ * a copy of the input surface for that until the current mesh is replaced. */
 stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_weave_report* report);
 
 /* Writes the boundary quads of the current hex mesh's STC (after stc_weave: the surface as wedge
