@@ -14,6 +14,7 @@
 #include "stc/io/surface_io.h"
 #include "stc/stc.h"
 #include "tests/support/box.h"
+#include "tests/support/written_mesh.h"
 
 namespace {
 
@@ -420,16 +421,10 @@ TEST_CASE("stc_smooth after a weave that changed the surface slides the new boun
   CHECK(kept > 0);
   CHECK(moved > 0);
   // The smoothed mesh is still bounded by its (slid) boundary.
-  remove(exo.c_str());
-  REQUIRE(stc_write_exodus(ctx, exo.c_str(), nullptr) == STC_OK);
-  REQUIRE(stc_write_boundary_obj(ctx, obj.c_str(), 1) == STC_OK);
-  stc_mesh_check mc;
-  memset(&mc, 0, sizeof mc);
-  mc.struct_size = sizeof mc;
-  REQUIRE(stc_check_mesh_file(ctx, exo.c_str(), obj.c_str(), &mc) == STC_OK);
-  CHECK_MESSAGE(mc.valid == 1, mc.message);
-  remove(exo.c_str());
-  remove(obj.c_str());
+  const stc::testmesh::WrittenMesh w = stc::testmesh::write_and_check(ctx, "slide_test");
+  CHECK_MESSAGE(w.check.valid == 1, w.check.message);
+  remove(w.exo.c_str());
+  remove(w.obj.c_str());
   stc_context_destroy(ctx2);
   stc_context_destroy(ctx);
 }

@@ -56,6 +56,15 @@ void weave_unresolvable_first(const stc::Mesh& m, const stc::ResolveOptions& ro,
   CHECK(stc::resolve_wedges(s0, ro, rr0, d) != stc::Status::ok);  // s0 is left as it was
 }
 
+// The weave with its closings tested by resolve_wedges with ro (WeaveOptions::resolve).
+void weave_testing_closings(const stc::Mesh& m, const stc::ResolveOptions& ro, stc::Stc& s,
+                            stc::WeaveReport& r) {
+  stc::Diag d;
+  stc::WeaveOptions opt;
+  opt.resolve = &ro;
+  REQUIRE_MESSAGE(stc::weave(m, opt, s, r, d) == stc::Status::ok, d.message());
+}
+
 // Resolves the wedges of s: the result must be a valid hex mesh.
 void resolve_to_valid_mesh(stc::Stc& s, const stc::ResolveOptions& ro, stc::ResolutionReport& rr) {
   stc::Diag d;
@@ -86,11 +95,9 @@ TEST_CASE("a plantri surface whose first closing does not resolve weaves into on
   CHECK(r0.closings_tested == 0);
 
   // With it: another closing with 2 wedges, which resolve (the surface changes).
-  stc::WeaveOptions opt;
-  opt.resolve = &ro;
   stc::Stc s;
   stc::WeaveReport r;
-  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  weave_testing_closings(m, ro, s, r);
   CHECK(r.wedges == 2);
   CHECK(r.closings_tested > 1);
   CHECK(r.closings_resolved >= 1);
@@ -108,10 +115,10 @@ TEST_CASE("a plantri surface whose first closing does not resolve weaves into on
   // Deterministic: the same closing again, bit for bit, with the same trials.
   stc::Stc s2;
   stc::WeaveReport r2;
-  REQUIRE(stc::weave(m, opt, s2, r2, d) == stc::Status::ok);
+  weave_testing_closings(m, ro, s2, r2);
   stc::Stc s3;
   stc::WeaveReport r3;
-  REQUIRE(stc::weave(m, opt, s3, r3, d) == stc::Status::ok);
+  weave_testing_closings(m, ro, s3, r3);
   CHECK(same_hexes(s2, s3));
   CHECK(r2.closings_tested == r3.closings_tested);
   CHECK(r2.closings_tested == r.closings_tested);
@@ -132,11 +139,9 @@ TEST_CASE("a surface whose closings at the usual wedge price do not resolve: sea
   stc::Stc s0;
   stc::WeaveReport r0;
   weave_unresolvable_first(m, ro, s0, r0);
-  stc::WeaveOptions opt;
-  opt.resolve = &ro;
   stc::Stc s;
   stc::WeaveReport r;
-  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  weave_testing_closings(m, ro, s, r);
   CHECK(r.wedges == 4);
   CHECK(r.closing_kinds[2] == 1);
   CHECK(r.closings_tested > r.closings_resolved);
@@ -158,11 +163,9 @@ TEST_CASE("with no resolvable closing in budget the weave keeps its first closin
   stc::Stc s0;
   stc::WeaveReport r0;
   REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
-  stc::WeaveOptions opt;
-  opt.resolve = &ro;
   stc::Stc s;
   stc::WeaveReport r;
-  REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+  weave_testing_closings(m, ro, s, r);
   CHECK(r.closings_tested > 1);
   CHECK(r.closings_resolved == 0);
   CHECK(r.closing_kinds[3] == 1);
@@ -177,12 +180,11 @@ TEST_CASE("testing closings leaves the weave of boxes as it is") {
     stc::Mesh m;
     weave_test::make_box_surface(n[0], n[1], n[2], m);
     stc::Diag d;
-    stc::WeaveOptions plain, opt;
-    opt.resolve = &ro;
+    stc::WeaveOptions plain;
     stc::Stc s0, s;
     stc::WeaveReport r0, r;
     REQUIRE(stc::weave(m, plain, s0, r0, d) == stc::Status::ok);
-    REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+    weave_testing_closings(m, ro, s, r);
     CHECK(r.hexes == size_t(n[0] * n[1] * n[2]));
     CHECK(r.wedges == 0);
     CHECK(r.closings_tested == 0);
@@ -220,11 +222,9 @@ TEST_CASE("surfaces whose closings from the surface do not resolve: closed from 
     weave_unresolvable_first(m, ro, s0, r0);
     CHECK(r0.by_kind[int(stc::OpKind::layer)] == 0);
 
-    stc::WeaveOptions opt;
-    opt.resolve = &ro;
     stc::Stc s;
     stc::WeaveReport r;
-    REQUIRE(stc::weave(m, opt, s, r, d) == stc::Status::ok);
+    weave_testing_closings(m, ro, s, r);
     CHECK(r.hexes == c.hexes);
     CHECK(r.wedges == c.wedges);
     CHECK(r.by_kind[int(stc::OpKind::layer)] == 1);  // the closing starts with the layer
@@ -246,7 +246,7 @@ TEST_CASE("surfaces whose closings from the surface do not resolve: closed from 
     // and the same resolved mesh.
     stc::Stc s2;
     stc::WeaveReport r2;
-    REQUIRE(stc::weave(m, opt, s2, r2, d) == stc::Status::ok);
+    weave_testing_closings(m, ro, s2, r2);
     CHECK(r2.closings_tested == r.closings_tested);
     CHECK(r2.search_states == r.search_states);
     CHECK(r2.steps == r.steps);

@@ -18,6 +18,7 @@
 #include "stc/wedge/wedge.h"
 #include "support/box.h"
 #include "support/wedge_fixtures.h"
+#include "support/written_mesh.h"
 
 using namespace stc;
 using namespace stc::wedgetest;
@@ -192,22 +193,6 @@ TEST_CASE("resolve: drive-only fails naming the wedge when every drive is stuck,
   if (!found) MESSAGE("every surface-face wedge of the 4x4x4 box could be driven");
 }
 
-// Nodes and quads of a quad surface file, through the C API.
-static void read_quads(const char* path, std::vector<double>& xyz, std::vector<uint32_t>& quads) {
-  stc_context* c = nullptr;
-  REQUIRE(stc_context_create(nullptr, &c) == STC_OK);
-  REQUIRE_MESSAGE(stc_read_mesh(c, path, STC_FORMAT_AUTO) == STC_OK, stc_errmsg(c));
-  stc_mesh_info info;
-  info.struct_size = sizeof info;
-  REQUIRE(stc_get_mesh_info(c, &info) == STC_OK);
-  xyz.resize(3 * info.nodes);
-  quads.resize(4 * info.quads);
-  size_t n = 0;
-  REQUIRE(stc_get_nodes(c, xyz.data(), info.nodes, &n) == STC_OK);
-  REQUIRE(stc_get_quads(c, quads.data(), info.quads, &n) == STC_OK);
-  stc_context_destroy(c);
-}
-
 TEST_CASE("resolve: the C API weaves plantri surfaces and resolves their wedges") {
   // Two wedge-free weaves and three with two wedges each (driven out, opening surface quads).
   const char* files[] = {STC_SHARED_DIR "/surfaces/plantri/c3_F10_00002.obj",
@@ -247,53 +232,37 @@ TEST_CASE("resolve: the C API weaves plantri surfaces and resolves their wedges"
     CHECK(rep.surface_changed == (rep.surface_quads_removed + rep.surface_quads_added > 0));
     // The written mesh is valid, bounded by the input surface exactly when it did not change,
     // and by the boundary stc_write_boundary_obj writes in any case.
-    const std::string exo = std::string(STC_BINARY_DIR) + "/resolve_test.exo";
-    const std::string obj = std::string(STC_BINARY_DIR) + "/resolve_test_surface.obj";
-    remove(exo.c_str());
-    REQUIRE(stc_write_exodus(ctx, exo.c_str(), nullptr) == STC_OK);
-    REQUIRE(stc_write_boundary_obj(ctx, obj.c_str(), 1) == STC_OK);
-    stc_mesh_check mc;
-    memset(&mc, 0, sizeof mc);
-    mc.struct_size = sizeof mc;
-    REQUIRE(stc_check_mesh_file(ctx, exo.c_str(), obj.c_str(), &mc) == STC_OK);
+    const testmesh::WrittenMesh w = testmesh::write_and_check(ctx, "resolve_test");
+    stc_mesh_check mc = w.check;
     CHECK_MESSAGE(mc.valid == 1, mc.message);
     if (!rep.surface_changed) {
-      REQUIRE(stc_check_mesh_file(ctx, exo.c_str(), f, &mc) == STC_OK);
+      REQUIRE(stc_check_mesh_file(ctx, w.exo.c_str(), f, &mc) == STC_OK);
       CHECK_MESSAGE(mc.valid == 1, mc.message);
     } else {
       // Issue 6: the nodes of a modified surface are on the input surface, and all but the
       // new ones are input nodes at their input coordinates exactly.
-      std::vector<double> in_xyz, out_xyz;
-      std::vector<uint32_t> in_q, out_q;
-      read_quads(f, in_xyz, in_q);
-      read_quads(obj.c_str(), out_xyz, out_q);
+      Mesh in, out;
+      Diag d;
+      REQUIRE(read_obj(f, in, d) == Status::ok);
+      REQUIRE(read_obj(w.obj.c_str(), out, d) == Status::ok);
+      geom::SurfaceProjector surf;
+      REQUIRE(surf.build(in.xyz, in.quads, d) == Status::ok);
       size_t exact = 0, on_surface = 0, boundary_nodes = 0;
-      std::vector<char> seen(out_xyz.size() / 3, 0);
-      for (uint32_t v : out_q) seen[v] = 1;
-      for (size_t v = 0; v < seen.size(); ++v) {
-        if (!seen[v]) continue;
+      std::vector<char> seen(out.xyz.size(), 0);
+      for (QuadId q : out.quads.ids())
+        for (int i = 0; i < 4; ++i) seen[out.quads[q].n[i].idx()] = 1;
+      for (NodeId v : out.xyz.ids()) {
+        if (!seen[v.idx()]) continue;
         ++boundary_nodes;
-        const Vec3 p{out_xyz[3 * v], out_xyz[3 * v + 1], out_xyz[3 * v + 2]};
-        for (size_t u = 0; u < in_xyz.size() / 3; ++u)
-          if (p.x == in_xyz[3 * u] && p.y == in_xyz[3 * u + 1] && p.z == in_xyz[3 * u + 2]) {
+        const Vec3 p = out.xyz[v];
+        for (NodeId u : in.xyz.ids())
+          if (p.x == in.xyz[u].x && p.y == in.xyz[u].y && p.z == in.xyz[u].z) {
             ++exact;
             break;
           }
-        double best = INFINITY;
-        for (size_t q = 0; q < in_q.size() / 4; ++q) {
-          Vec3 c{0, 0, 0}, x[4];
-          for (int i = 0; i < 4; ++i) {
-            const uint32_t n = in_q[4 * q + i];
-            x[i] = Vec3{in_xyz[3 * n], in_xyz[3 * n + 1], in_xyz[3 * n + 2]};
-            c = Vec3{c.x + x[i].x / 4, c.y + x[i].y / 4, c.z + x[i].z / 4};
-          }
-          for (int i = 0; i < 4; ++i) {
-            const Vec3 y = geom::closest_point_on_triangle(p, x[i], x[(i + 1) % 4], c);
-            best = fmin(best, std::sqrt((y.x - p.x) * (y.x - p.x) + (y.y - p.y) * (y.y - p.y) +
-                                        (y.z - p.z) * (y.z - p.z)));
-          }
-        }
-        on_surface += best <= 1e-9;
+        const Vec3 y = surf.project(p);
+        on_surface += std::sqrt((y.x - p.x) * (y.x - p.x) + (y.y - p.y) * (y.y - p.y) +
+                                (y.z - p.z) * (y.z - p.z)) <= 1e-9;
       }
       MESSAGE(std::string(f) << ": modified surface of " << boundary_nodes << " nodes, " << exact
                 << " at input node coordinates exactly, " << on_surface << " on the input surface");
@@ -301,8 +270,8 @@ TEST_CASE("resolve: the C API weaves plantri surfaces and resolves their wedges"
       CHECK(exact + rep.surface_quads_added >= boundary_nodes);  // new nodes are few
       CHECK(exact > 0);
     }
-    remove(exo.c_str());
-    remove(obj.c_str());
+    remove(w.exo.c_str());
+    remove(w.obj.c_str());
   }
   CHECK(resolved == woven);
   stc_context_destroy(ctx);
