@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "fuzz/fuzz_smooth.h"
 #include "stc/stc.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -33,15 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     memset(&c, 0, sizeof c);
     c.struct_size = sizeof c;
     (void)stc_get_dual_counts(ctx, &c);
-    stc_smooth_options so;
-    memset(&so, 0, sizeof so);
-    so.struct_size = sizeof so;
-    so.laplacian_iterations = 2;
-    so.max_iterations = 3;
-    stc_smooth_report sr;
-    memset(&sr, 0, sizeof sr);
-    sr.struct_size = sizeof sr;
-    (void)stc_smooth(ctx, &so, &sr);
+    fuzz_smooth_briefly(ctx, 3);
     (void)stc_check(ctx);
   }
   stc_context_destroy(ctx);

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 
+#include "fuzz/fuzz_smooth.h"
 #include "stc/stc.h"
 
 namespace {
@@ -63,15 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const stc_status s = stc_weave(ctx, &o, &r);
     if (s == STC_OK) {
       (void)stc_check(ctx);
-      stc_smooth_options so;
-      memset(&so, 0, sizeof so);
-      so.struct_size = sizeof so;
-      so.laplacian_iterations = 2;
-      so.max_iterations = 4;
-      stc_smooth_report sr;
-      memset(&sr, 0, sizeof sr);
-      sr.struct_size = sizeof sr;
-      (void)stc_smooth(ctx, &so, &sr);
+      fuzz_smooth_briefly(ctx, 4);
       stc_mesh_info info;
       memset(&info, 0, sizeof info);
       info.struct_size = sizeof info;
