@@ -385,13 +385,22 @@ TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") 
   CHECK(p.inverted_after <= p.inverted_before);  // the best state, not the optimiser's end
   CHECK(p.kept != 3);                             // the optimiser's end was worse
   REQUIRE(m.copy_from(start, d) == Status::ok);
+  SmoothOptions one_round = plain;
+  one_round.untangle_iterations = 100;
+  one_round.untangle_rounds = 1;
+  const SmoothReport r1 = smooth(m, fixed, one_round);
+  MESSAGE("one round of untangling sweeps (beta 0.05): " << figures(r1));
+  CHECK(r1.inverted_after < p.inverted_after);
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  // Later rounds with smaller betas, each from the best state so far (13 -> 8 inverted here).
   SmoothOptions full = plain;
   full.untangle_iterations = 100;
+  REQUIRE(full.untangle_rounds == 6);
   const SmoothReport r = smooth(m, fixed, full);
   MESSAGE("with untangling sweeps: " << figures(r) << ", " << r.untangle_iterations
           << " untangling sweeps, " << r.untangle_moves << " moves, kept state " << int(r.kept));
-  CHECK(r.untangle_iterations > 0);
-  CHECK(r.inverted_after < p.inverted_after);
+  CHECK(r.untangle_iterations > r1.untangle_iterations);
+  CHECK(r.inverted_after < r1.inverted_after);
   MeshCheckReport cr;
   REQUIRE(check_hex_mesh(m, nullptr, cr, d) == Status::ok);
   CHECK(cr.quality.inverted == r.inverted_after);

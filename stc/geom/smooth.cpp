@@ -709,27 +709,32 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   mesh_quality(m, r.after);
   if (!consider(3, r.after)) return d.fail(Status::out_of_memory, "out of memory for node positions");
 
-  // Inverted hexes left: untangling sweeps from the best state, then the optimiser once more.
+  // Inverted hexes left: rounds of untangling sweeps, then the optimiser once more from the
+  // best sweep of the round. Each round starts from the best state so far with a fifth of the
+  // previous round's beta (see smooth.h).
   if (o.untangle_iterations && r.free_nodes && best_inverted) {
-    const Clock::time_point tu = Clock::now();
-    if (!best_is_current) (void)m.xyz.copy_from(best);  // same size: no allocation
-    QualityStats q;
-    q.inverted = best_inverted;  // of the state the sweeps start from
-    for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
-      ++r.untangle_iterations;
-      const double moved = s.untangle_sweep(o.untangle_beta, &r.untangle_moves, &r.slide_moves);
-      mesh_quality(m, q);
-      if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
-      if (moved <= o.tolerance) break;
-    }
-    r.untangle_seconds = seconds_since(tu);
-    if (best_kept == 2) {
-      // The optimiser goes on from the best untangling sweep.
-      if (!best_is_current) (void)m.xyz.copy_from(best);
-      optimise();
-      mesh_quality(m, r.after);
-      if (!consider(4, r.after))
-        return d.fail(Status::out_of_memory, "out of memory for node positions");
+    double beta = o.untangle_beta;
+    for (uint32_t round = 0; round < o.untangle_rounds && best_inverted; ++round, beta /= 5) {
+      if (!best_is_current) (void)m.xyz.copy_from(best);  // same size: no allocation
+      const Clock::time_point tu = Clock::now();
+      QualityStats q;
+      q.inverted = best_inverted;  // of the state the sweeps start from
+      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
+        ++r.untangle_iterations;
+        const double moved = s.untangle_sweep(beta, &r.untangle_moves, &r.slide_moves);
+        mesh_quality(m, q);
+        if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+        if (moved <= o.tolerance) break;
+      }
+      r.untangle_seconds += seconds_since(tu);
+      if (best_kept == 2) {
+        // The optimiser goes on from the round's best untangling sweep.
+        if (!best_is_current) (void)m.xyz.copy_from(best);
+        optimise();
+        mesh_quality(m, r.after);
+        if (!consider(4, r.after))
+          return d.fail(Status::out_of_memory, "out of memory for node positions");
+      }
     }
   }
   // r.after measured the last state considered; the best is that one or an earlier one.

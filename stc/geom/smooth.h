@@ -62,6 +62,13 @@ struct SmoothOptions {
   // term that can prefer a folded corner. 0 sweeps skips the phase.
   uint32_t untangle_iterations = 100;
   double untangle_beta = 0.05;
+  // Rounds of untangling sweeps (each up to untangle_iterations, each followed by the optimiser
+  // when one of its sweeps is the best state so far), each from the best state so far with a
+  // fifth of the previous round's beta. A large beta pulls every corner of a tangled patch up
+  // and can trade one inverted hex for another; a small one only lifts the corners below it.
+  // On 14 unsmoothed plantri meshes (boundary fixed) 1 round left 129 inverted hexes, 2 left
+  // 93, 4 left 77, 6 left 72, 8 left 71.
+  uint32_t untangle_rounds = 6;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
