@@ -1116,6 +1116,70 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
   return finish_wedge_step(s, snap, o, step, d);
 }
 
+namespace {
+
+// The local face of live hex h that two merged nodes fold (corners 0 and 2, or 1 and 3, equal;
+// the hex's other corners distinct), or -1; -2 when h is degenerate otherwise.
+int folded_face(const Stc& s, HexId h) {
+  const Hex8& hx = s.hex_nodes[h];
+  int pairs = 0;
+  for (int i = 0; i < 8; ++i)
+    for (int j = i + 1; j < 8; ++j) pairs += hx.n[i] == hx.n[j];
+  if (pairs == 0) return -1;
+  if (pairs > 1) return -2;
+  for (int f = 0; f < 6; ++f) {
+    const uint8_t* c = hex::kFaceCorners[f];
+    if (hx.n[c[0]] == hx.n[c[2]] || hx.n[c[1]] == hx.n[c[3]]) return f;
+  }
+  return -2;
+}
+
+// Every live hex that is not a wedge and has a folded face: the face is opened (its quad removed,
+// or the hex across made a wedge too) and the hex made a wedge. *made counts the new wedges
+// (step.next and step.second are the first two).
+Status fold_merged_faces(Stc& s, int* made, WedgeStep& step, Diag& d) {
+  for (HexId h : s.hex_nodes.ids()) {
+    if (!alive(s, h) || (s.hex_flags[h] & kHexWedge)) continue;
+    const int f = folded_face(s, h);
+    if (f == -1) continue;
+    if (f == -2)
+      return d.fail(Status::invalid_argument, "collapse_wedge_knot: the merges make hex %u "
+                    "degenerate beyond a folded face", h.idx() + 1);
+    const HalfFaceId hf = half_face(h, uint32_t(f));
+    const Link l = s.link[hf];
+    if (l.is_open())
+      return d.fail(Status::invalid_argument, "collapse_wedge_knot: hex %u folds an open face",
+                    h.idx() + 1);
+    HexId h2;
+    if (l.is_quad()) {
+      const QuadId q = l.quad();
+      s.quad_link[q] = HalfFaceId();
+      remove_quad(s, q);
+    } else {
+      h2 = hex_of(l.half_face());
+      if (s.hex_flags[h2] & kHexWedge)
+        return d.fail(Status::invalid_argument, "collapse_wedge_knot: hex %u folds a face of the "
+                      "wedge hex %u", h.idx() + 1, h2.idx() + 1);
+      s.link[l.half_face()] = Link::open();
+    }
+    s.link[hf] = Link::open();
+    const HexId hs[2] = {h, h2};
+    const uint32_t fs[2] = {uint32_t(f), l.is_half_face() ? local_face(l.half_face()) : 0u};
+    for (int k = 0; k < 2; ++k) {
+      if (!hs[k].valid()) continue;
+      s.hex_flags[hs[k]] |= kHexWedge;
+      Wedge nw;
+      STC_TRY(describe_wedge(s, hs[k], fs[k], nw, d));
+      if (*made == 0) step.next = nw;
+      else if (*made == 1) step.second = nw;
+      ++*made;
+    }
+  }
+  return Status::ok;
+}
+
+}  // namespace
+
 Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions& o,
                            WedgeStep& step, Diag& d) {
   constexpr size_t kMax = 8;
@@ -1147,34 +1211,69 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
       if (side[k] == hf) return int(k);
     return -1;
   };
+  // The knot wedge whose base face is hf, or -1.
+  auto base_of = [&](HalfFaceId hf) -> int {
+    for (size_t i = 0; i < n; ++i)
+      if (hf == half_face(w[i].hex, w[i].base_face)) return int(i);
+    return -1;
+  };
   Link ends[kMax * 4][2];
   size_t nglue = 0;
+  // A path may end on the base face of a knot wedge (that base chord runs into the knot through
+  // a side): the base collapses, so the faces along the path collapse with it, and the outside
+  // face at the path's other end becomes the z face of a new wedge, as a previous hex does.
+  Link folds[kMax * 4];
+  size_t nfold = 0;
+  bool consumed[kMax] = {};  // bases lying on a side, reached by a path
   bool done[kMax * 4] = {};
   char why[200];
-  for (size_t k = 0; k < ns; ++k) {
-    if (done[k]) continue;
-    const Link out = s.link[side[k]];
-    if (in_knot(out) >= 0) continue;  // starts only from outside links
-    // Walk: partner, across, partner, ... until an outside link.
+  // Walks from side k: partner, across, partner, ... until a link outside the knot (*end) or a
+  // base of the knot (*base). 0: done; -2: a path met twice; else 1 + the side on a z face.
+  auto walk = [&](size_t k, Link* end, int* base) -> int {
     size_t cur = k;
     done[cur] = true;
-    Link end = Link::open();
+    *base = -1;
     for (size_t guard = 0; guard <= ns; ++guard) {
       const size_t partner = cur ^ 1u;  // a(0)-b(1), c(2)-d(3)
       done[partner] = true;
       const Link l = s.link[side[partner]];
       if (in_knot(l) < 0) {
-        end = l;
-        break;
+        *end = l;
+        return 0;
       }
       const int next = side_index(l.half_face());
-      if (next < 0)
-        return d.fail(Status::unsupported,
-                      "collapse_wedge_knot: a side of the wedge at hex %u lies on a non-side face "
-                      "of the knot (a base or z face): not handled",
-                      w[partner / 4].hex.idx() + 1);
+      if (next < 0) {
+        *base = o.fold_knot_faces ? base_of(l.half_face()) : -1;
+        if (*base < 0) return int(partner) + 1;
+        if (consumed[*base]) return -2;
+        consumed[*base] = true;
+        return 0;
+      }
+      if (done[size_t(next)]) return -2;
       cur = size_t(next);
       done[cur] = true;
+    }
+    return -2;
+  };
+  for (size_t k = 0; k < ns; ++k) {
+    if (done[k]) continue;
+    const Link out = s.link[side[k]];
+    if (in_knot(out) >= 0) continue;  // starts only from outside links
+    Link end = Link::open();
+    int base = -1;
+    const int r = walk(k, &end, &base);
+    if (r != 0)
+      return d.fail(Status::unsupported,
+                    "collapse_wedge_knot: a side of the wedge at hex %u lies on a non-side face "
+                    "of the knot (a base or z face), or its paths meet: not handled",
+                    w[(r > 0 ? size_t(r - 1) : k) / 4].hex.idx() + 1);
+    if (base >= 0) {
+      if (!out.is_half_face())
+        return d.fail(Status::unsupported,
+                      "collapse_wedge_knot: the base of the wedge at hex %u folds a %s face: not "
+                      "handled", w[base].hex.idx() + 1, out.is_quad() ? "surface" : "open");
+      folds[nfold++] = out;
+      continue;
     }
     if (!can_glue(HexId(), out, end, why, sizeof why))
       return d.fail(Status::invalid_argument, "collapse_wedge_knot: %s", why);
@@ -1182,18 +1281,34 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
     ends[nglue][1] = end;
     ++nglue;
   }
-  // Bases: outside (a surface quad, or the previous hex, which becomes a wedge) or the base of
-  // another wedge of the knot (the two meet and both faces go).
+  // The sides left: closed paths inside the knot, or paths from a base on a side to another.
+  for (size_t k = 0; k < ns; ++k) {
+    if (done[k]) continue;
+    const Link l = s.link[side[k]];
+    const int b = l.is_half_face() && o.fold_knot_faces ? base_of(l.half_face()) : -1;
+    if (b < 0) continue;
+    if (consumed[b])
+      return d.fail(Status::unsupported, "collapse_wedge_knot: paths meet at the base of the "
+                    "wedge at hex %u: not handled", w[b].hex.idx() + 1);
+    consumed[b] = true;
+    Link end = Link::open();
+    int base = -1;
+    if (walk(k, &end, &base) != 0 || base < 0)
+      return d.fail(Status::unsupported, "collapse_wedge_knot: a path from the base of the wedge "
+                    "at hex %u does not end at a base: not handled", w[b].hex.idx() + 1);
+  }
+  // Bases: outside (a surface quad, or the previous hex, which becomes a wedge), the base of
+  // another wedge of the knot (the two meet and both faces go), or a side on a path.
   Link ly[kMax];
   NodeId y0[kMax], y2[kMax];
   for (size_t i = 0; i < n; ++i) {
     ly[i] = s.link[half_face(w[i].hex, w[i].base_face)];
     const int j = in_knot(ly[i]);
     if (ly[i].is_open() ||
-        (j >= 0 && local_face(ly[i].half_face()) != w[size_t(j)].base_face))
+        (j >= 0 && local_face(ly[i].half_face()) != w[size_t(j)].base_face && !consumed[i]))
       return d.fail(Status::unsupported,
                     "collapse_wedge_knot: the base face of the wedge at hex %u is open or lies on "
-                    "a side of the knot: not handled", w[i].hex.idx() + 1);
+                    "a side of the knot off its paths: not handled", w[i].hex.idx() + 1);
     if (j < 0 && ly[i].is_half_face() && (s.hex_flags[hex_of(ly[i].half_face())] & kHexWedge))
       return d.fail(Status::unsupported,
                     "collapse_wedge_knot: the base chord of the wedge at hex %u goes on into a "
@@ -1203,10 +1318,15 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
     y0[i] = s.hex_nodes[w[i].hex].n[yc[0]];
     y2[i] = s.hex_nodes[w[i].hex].n[yc[2]];
   }
+  for (size_t k = 0; k < nfold; ++k)
+    if (s.hex_flags[hex_of(folds[k].half_face())] & kHexWedge)
+      return d.fail(Status::unsupported,
+                    "collapse_wedge_knot: a base folds a face of the wedge hex %u outside the "
+                    "knot: not handled", hex_of(folds[k].half_face()).idx() + 1);
   for (size_t i = 0; i < n; ++i)
     for (size_t j = 0; j < i; ++j)
       if (ly[i].is_half_face() && ly[j].is_half_face() && in_knot(ly[i]) < 0 &&
-          hex_of(ly[i].half_face()) == hex_of(ly[j].half_face()))
+          in_knot(ly[j]) < 0 && hex_of(ly[i].half_face()) == hex_of(ly[j].half_face()))
         return d.fail(Status::unsupported,
                       "collapse_wedge_knot: two base chords go on into hex %u: not handled",
                       hex_of(ly[i].half_face()).idx() + 1);
@@ -1289,6 +1409,31 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
     else if (made == 1) step.second = nw;
     ++made;
   }
+  for (size_t k = 0; k < nfold && st == Status::ok; ++k) {
+    const HalfFaceId g = folds[k].half_face();
+    const HexId h = hex_of(g);
+    s.link[g] = Link::open();
+    if (s.hex_flags[h] & kHexWedge) {
+      st = d.fail(Status::unsupported, "collapse_wedge_knot: hex %u would get two wedge faces: "
+                  "not handled", h.idx() + 1);
+      break;
+    }
+    s.hex_flags[h] |= kHexWedge;
+    Wedge nw;
+    st = describe_wedge(s, h, local_face(g), nw, d);
+    if (made == 0) step.next = nw;
+    else if (made == 1) step.second = nw;
+    ++made;
+  }
+  // The merges may fold a face of a hex outside the knot (two of its nodes, diagonal on that
+  // face, merged): that face collapses as collapse_face collapses one, and the hex (and the hex
+  // across, or the surface quad) becomes a wedge.
+  if (st == Status::ok && o.fold_knot_faces) st = fold_merged_faces(s, &made, step, d);
+  // Merges that fold a whole star of faces around one node move no wedge on: the collapse of
+  // a knot must not leave more wedges than it removes.
+  if (st == Status::ok && size_t(made) > n)
+    st = d.fail(Status::invalid_argument, "collapse_wedge_knot: the %zu wedges would leave %d "
+                "(faces folded by the merges)", n, made);
   if (st != Status::ok) {
     Diag scratch;
     (void)snap.restore(s, scratch);

@@ -685,6 +685,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   counter.host = &o.wedge;
   counter.rep = &r;
   WedgeOptions wo = o.wedge;
+  wo.fold_knot_faces = o.knot_folds;
   wo.on_step = &Counter::on_step;
   wo.user = &counter;
   cx.wo = &wo;

@@ -188,6 +188,10 @@ struct WedgeOptions {
   // off the merged diagonal had three quads: the paper's "triangle-like" quads of Figure 16).
   // Off: such a collapse is refused.
   bool allow_surface_doublets = false;
+  // collapse_wedge_knot: let a knot whose bases lie on its own sides collapse (the faces at the
+  // ends of their paths fold), and fold the faces of other hexes that its merges join
+  // diagonally. Off: such a knot is refused (unsupported), as before.
+  bool fold_knot_faces = true;
 };
 
 // The end of every operation (shared by the wedge files): rebuilds the dual, validates (when
@@ -245,8 +249,14 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
 // whose two ends are glued (what collapsing the wedges one by one would glue), and closed paths
 // go; every base diagonal is merged; a base on the surface loses its quad, one on a hex outside
 // opens the next wedge (step.next, step.second: the first two), two bases facing each other go.
-// Validated like every step (refused or undone: nothing changed); unsupported when a side lies
-// on a base or a base on a side, or a base chord goes on into a wedge outside the knot.
+// With o.fold_knot_faces, a base may lie on a side of the knot: the path through that side ends
+// at the base, which collapses, so the outside face at the path's other end folds and its hex is
+// a new wedge; and a face of another hex whose two diagonal nodes the merges join folds too
+// (that hex and the one across become wedges, or its surface quad goes), unless that leaves
+// more wedges than the knot had (invalid_argument). Validated like every step (refused or
+// undone: nothing changed); unsupported when a side lies on a z face, a base on a side (without
+// fold_knot_faces, or off the paths), a hex would get two wedge faces, or a base chord goes on
+// into a wedge outside the knot.
 Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions& o,
                            WedgeStep& step, Diag& d);
 
@@ -437,6 +447,11 @@ struct ResolveOptions {
   uint32_t search_trials = 2000;
   uint32_t search_depth = 0;
   uint32_t search_work = 200000;
+  // The knot search's knot collapses fold faces (WedgeOptions::fold_knot_faces; o.wedge's own
+  // setting is not used by the search). Off by default: on the 74 plantri surfaces it changed 13
+  // of the 72 meshes (inverted hexes 157 -> 264 in all) and resolved none more; the gmsh knots
+  // it moves on (sphere_coarse's) still do not resolve.
+  bool knot_folds = false;
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
