@@ -92,6 +92,15 @@ TEST_CASE("gmsh: sphere_coarse's knot of four wedges collapses at once into four
   REQUIRE(weave_first("sphere_coarse.obj", s2, wr2));
   WedgeOptions o;
   WedgeStep st;
+  // Without folds (what the knot search does by default) the knot is refused, nothing changed.
+  {
+    WedgeOptions plain = o;
+    plain.fold_knot_faces = false;
+    StcSnapshot snap;
+    REQUIRE_OK(snap.save(s, d));
+    CHECK(collapse_wedge_knot(s, ws.data(), ws.size(), plain, st, d) == Status::unsupported);
+    CHECK(snap.same_as(s));
+  }
   REQUIRE_OK(collapse_wedge_knot(s, ws.data(), ws.size(), o, st, d));
   std::vector<std::string> errors;
   validate_step(s, st, errors);

@@ -448,9 +448,12 @@ struct ResolveOptions {
   uint32_t search_depth = 0;
   uint32_t search_work = 200000;
   // The knot search's knot collapses fold faces (WedgeOptions::fold_knot_faces; o.wedge's own
-  // setting is not used by the search). Off by default: on the 74 plantri surfaces it changed 13
-  // of the 72 meshes (inverted hexes 157 -> 264 in all) and resolved none more; the gmsh knots
-  // it moves on (sphere_coarse's) still do not resolve.
+  // setting is not used by the search). Off by default: on the 74 plantri surfaces (`stc weave`
+  // tests closings with the search) it made no more meshes valid and changed 2 of the 72
+  // (c3_F14_00003: 3 hexes -> 44, 7 inverted; inverted hexes 157 -> 163 in all); with three
+  // more moves tried as well (the connected parts of a knot, a pillow of a hex on two wedge
+  // faces, a whole resolve_one of a wedge) 13 changed (157 -> 264). With all four, the knots
+  // of cube_coarse and sphere_coarse found no path in 20,000 trials.
   bool knot_folds = false;
 };
 
