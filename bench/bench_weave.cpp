@@ -9,8 +9,12 @@
 // and the peak of live bytes during stc_weave (the loaded surface included, the context object
 // itself not) is divided by the hexes.
 //
-// Usage: bench_weave [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh]
+// Usage: bench_weave [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh] [--weave-only]
+//                    [--phases R]
 //   --max-seconds S  limit for every weave (default: none for boxes, 30 for gmsh surfaces)
+//   --phases R       instead: the boxes of --sizes woven R times each through the C++ API, with
+//                    the thread CPU time of each phase (the weave proper, the dual build, the
+//                    final check_stc), the median of the R runs
 #include <time.h>
 
 #include <cstddef>
@@ -18,10 +22,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <unistd.h>
+#include <algorithm>
 #include <string>
 #include <vector>
 
+#include "stc/check/check.h"
 #include "stc/stc.h"
+#include "stc/weave/weave.h"
 #include "tests/support/counting_heap.h"
 #include "tests/support/weave_surfaces.h"
 
@@ -191,12 +198,90 @@ void print_row(const char* name, const Result& r, const Rates& base) {
   printf("\n");
 }
 
+// One box woven through the C++ API without the final check; then the dual is built again and
+// checked, each timed: the weave proper is the first time minus the dual build.
+struct Phases {
+  double weave = 0, dual = 0, check = 0, peak_bytes = 0;
+  size_t hexes = 0;
+  bool ok = false;
+};
+
+Phases phases_once(int n) {
+  Phases p;
+  stc::Mesh m;
+  weave_test::make_box_surface(n, n, n, m);
+  Heap heap;
+  stc::HostAllocator host;
+  host.user = &heap;
+  host.alloc = testheap::heap_alloc;
+  host.realloc = testheap::heap_realloc;
+  host.free = testheap::heap_free;
+  stc::Alloc al(host);
+  {
+    stc::Stc out(al);
+    stc::WeaveReport rep(al);
+    stc::WeaveOptions wo;
+    wo.check_result = false;
+    stc::Diag d;
+    heap.peak = heap.live;
+    const size_t base = heap.live;
+    double t = cpu_now();
+    if (stc::weave(m, wo, out, rep, d) != stc::Status::ok) return p;
+    const double total = cpu_now() - t;
+    p.peak_bytes = double(heap.peak - base);
+    t = cpu_now();
+    if (stc::build_dual(out, d) != stc::Status::ok) return p;
+    p.dual = cpu_now() - t;
+    t = cpu_now();
+    if (stc::check_stc(out, stc::kCheckStrict, d) != stc::Status::ok) return p;
+    p.check = cpu_now() - t;
+    p.weave = total - p.dual;
+    p.hexes = out.num_hexes();
+    p.ok = true;
+  }
+  return p;
+}
+
+int run_phases(const std::vector<int>& sizes, int repeats) {
+  printf("%-10s %9s %9s %9s %9s %9s %10s %10s\n", "box", "hexes", "weave s", "dual s", "check s",
+         "total s", "hexes/s", "peak B/hex");
+  int failures = 0;
+  for (int n : sizes) {
+    std::vector<Phases> runs;
+    for (int r = 0; r < repeats; ++r) {
+      runs.push_back(phases_once(n));
+      if (!runs.back().ok) break;
+    }
+    if (!runs.back().ok) {
+      printf("box %d^3: failed\n", n);
+      ++failures;
+      continue;
+    }
+    const auto median = [&](double Phases::*f) {
+      std::vector<double> v;
+      for (const Phases& p : runs) v.push_back(p.*f);
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    const double w = median(&Phases::weave), du = median(&Phases::dual),
+                 c = median(&Phases::check), all = w + du + c;
+    printf("box %-6d %9zu %9.3f %9.3f %9.3f %9.3f %10.0f %10.1f\n", n, runs[0].hexes, w, du, c, all,
+           double(runs[0].hexes) / all, runs[0].peak_bytes / double(runs[0].hexes));
+    fflush(stdout);
+  }
+  printf("thread CPU seconds, median of %d runs: weave = stc::weave without its final check minus "
+         "the dual build; dual = build_dual of the result; check = check_stc (strict) of it; "
+         "peak B/hex = peak live bytes of stc::weave / hexes\n", repeats);
+  return failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes = {10, 20, 40, 60, 80, 100};
   double max_seconds = -1;  // -1: defaults (none for boxes, 30 for gmsh)
   bool gmsh = true;
+  int phase_repeats = 0;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
       sizes.clear();
@@ -220,12 +305,19 @@ int main(int argc, char** argv) {
       gmsh = false;
     } else if (!strcmp(argv[i], "--weave-only")) {
       g_end_to_end = false;
+    } else if (!strcmp(argv[i], "--phases") && i + 1 < argc) {
+      phase_repeats = atoi(argv[++i]);
+      if (phase_repeats < 1) {
+        fprintf(stderr, "bench_weave: --phases needs a count >= 1\n");
+        return 2;
+      }
     } else {
-      fprintf(stderr, "usage: %s [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh] [--weave-only]\n",
+      fprintf(stderr, "usage: %s [--sizes 10,20,40,60,80,100] [--max-seconds S] [--no-gmsh] [--weave-only] [--phases R]\n",
               argv[0]);
       return 2;
     }
   }
+  if (phase_repeats) return run_phases(sizes, phase_repeats);
   const double box_limit = max_seconds < 0 ? 0 : max_seconds;
   const double gmsh_limit = max_seconds < 0 ? 30 : max_seconds;
 
