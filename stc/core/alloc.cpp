@@ -1,9 +1,35 @@
 // Allocation through the host allocator with live/peak byte accounting.
 #include "stc/core/alloc.h"
 
+#include <cstdint>
 #include <cstdlib>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace stc {
+namespace {
+
+// Large blocks (the columns of a million-hex STC) are first touched page by page; on Linux the
+// kernel is asked to back their 2 MiB-aligned interior with huge pages, which cuts the page
+// faults (and the TLB misses of the walks over them) by up to 512 times. Only advice: memory
+// the host allocator gave stays its own, contents and results do not change.
+constexpr size_t kHugeBlock = size_t(8) << 20;
+
+void advise_huge(void* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes < kHugeBlock) return;
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const uintptr_t a = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t e = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (e > a) (void)madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+}  // namespace
 
 void* Alloc::allocate(size_t bytes) {
   if (bytes == 0) bytes = 1;
@@ -13,6 +39,7 @@ void* Alloc::allocate(size_t bytes) {
   }
   void* p = host_.alloc ? host_.alloc(host_.user, bytes) : std::malloc(bytes);
   if (!p) return nullptr;
+  advise_huge(p, bytes);
   live_ += bytes;
   if (live_ > peak_) peak_ = live_;
   return p;
@@ -40,6 +67,7 @@ void* Alloc::reallocate(void* p, size_t old_bytes, size_t new_bytes) {
     q = std::realloc(p, new_bytes);
   }
   if (!q) return nullptr;
+  if (new_bytes > old_bytes) advise_huge(q, new_bytes);
   live_ = live_ - old_bytes + new_bytes;
   if (live_ > peak_) peak_ = live_;
   return q;

@@ -32,6 +32,7 @@ class Alloc {
   // 0 means no limit. Exceeding it makes allocate() fail (reported as out of memory or, by
   // callers that check limit_hit(), as limit_exceeded).
   void set_limit(size_t bytes) { limit_ = bytes; }
+  size_t limit() const { return limit_; }
   bool limit_hit() const { return limit_hit_; }
   void clear_limit_hit() { limit_hit_ = false; }
 

@@ -50,8 +50,10 @@ class Vec {
     cap_ = cap;
     return true;
   }
+  // Growing a non-empty array reserves geometrically, as push_back does: arrays grown a few
+  // items at a time through resize (6 links per new hex) are not reallocated at every step.
   [[nodiscard]] bool resize(size_t n) {
-    if (n > cap_ && !reserve(n)) return false;
+    if (n > cap_ && !reserve(n > cap_ + cap_ / 2 || cap_ == 0 ? n : cap_ + cap_ / 2)) return false;
     n_ = n;
     return true;
   }

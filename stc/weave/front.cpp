@@ -9,12 +9,12 @@
 #include <initializer_list>
 
 #include "stc/core/hex_table.h"
+#include "stc/weave/surface_check.h"
 
 namespace stc {
 namespace {
 
 constexpr uint32_t kNone = 0xffffffffu;
-constexpr uint32_t kFanBound = 4096;  // no valence is this large; bounds every fan walk
 
 inline Vec3 add(Vec3 a, Vec3 b) { return Vec3{a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline Vec3 sub(Vec3 a, Vec3 b) { return Vec3{a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -77,6 +77,7 @@ Status Front::copy_from(const Front& o, Diag& d) {
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
   free_hex_ref_ = o.free_hex_ref_;
+  reserve_hexes_ = o.reserve_hexes_;
   live_quads_ = o.live_quads_;
   first_hex_ = o.first_hex_;
   next_hex_ = o.next_hex_;
@@ -190,28 +191,31 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   first_hex_ = next_hex_ = first_hex;
   first_new_node_ = first_new_node;
   block_ = block;
+  // Room for the hexes and nodes the volume will likely take (its volume over the cube of the
+  // mean edge length, the weave's own estimate; exact for a box), so that the columns a weave
+  // grows one hex at a time are not copied at every growth: on a 40^3 box those copies caused
+  // a quarter of the page faults. Only a hint: without room, or under a byte limit, the
+  // columns grow as before.
+  {
+    double l = 0;
+    for (uint32_t k = 0; k < nq; ++k) {
+      const Quad4& q = m.quads[QuadId(quads[k])];
+      for (int i = 0; i < 4; ++i) l += len(sub(m.xyz[q.n[i]], m.xyz[q.n[(i + 1) & 3]]));
+    }
+    l = nq ? l / (4.0 * double(nq)) : 0;
+    const double e = l > 0 ? quad_signed_volume(m, quads, nq) / (l * l * l) : 0;
+    reserve_hexes_ = e >= 1 && e < 1e8 ? uint32_t(e) : 0;
+    if (reserve_hexes_) {
+      const size_t nodes = size_t(first_new_node) + reserve_hexes_;
+      (void)reserve_hint(nodes_.raw(), nodes);
+      (void)reserve_hint(xyz_.raw(), nodes);
+      (void)reserve_hint(hex_corners_, reserve_hexes_);
+    }
+  }
   return Status::ok;
 }
 
 // ---- queries ----------------------------------------------------------------------------------
-
-uint32_t Front::valence(NodeId v) const {
-  const uint32_t d0 = nodes_[v].dart;
-  if (d0 == kNoDart) return 0;
-  uint32_t n = 0, dd = d0;
-  do {
-    ++n;
-    dd = rotate(dd);
-  } while (dd != d0 && n < kFanBound);
-  return n;
-}
-
-NodeId Front::find(NodeId v) const {
-  uint32_t x = v.idx();
-  for (uint32_t guard = 0; nodes_[NodeId(x)].parent != x && guard < 1u << 30; ++guard)
-    x = nodes_[NodeId(x)].parent;
-  return NodeId(x);
-}
 
 FrontEdgeId Front::edge(NodeId u, NodeId v) const {
   uint32_t e = nodes_[u].edges;
@@ -222,12 +226,6 @@ FrontEdgeId Front::edge(NodeId u, NodeId v) const {
     e = r.next[s];
   }
   return FrontEdgeId();
-}
-
-int Front::remaining(uint32_t dart) const {
-  const FrontEdgeId e = dart_edge(dart);
-  if (!e.valid()) return 4;
-  return int(edges_[e].target) - int(edges_[e].hexes);
 }
 
 uint32_t Front::any_live_quad() const {
@@ -1314,6 +1312,11 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     if (out->hex_nodes.size() != h)
       return d.fail(Status::weave_failed, "could not add hex %u to the STC (%zu hexes there)",
                     h + 1, out->hex_nodes.size());
+    if (h == first_hex_ && reserve_hexes_) {  // see init
+      const size_t n = size_t(h) + reserve_hexes_;
+      (void)(reserve_hint(out->hex_nodes.raw(), n) && reserve_hint(out->hex_flags.raw(), n) &&
+             reserve_hint(out->hex_block.raw(), n) && reserve_hint(out->link.raw(), 6 * n));
+    }
     if (!out->hex_nodes.push_back(hx) || !out->hex_flags.push_back(kHexAlive) ||
         !out->hex_block.push_back(block_) || !out->link.resize(size_t(h + 1) * 6, Link::open()))
       return d.fail(Status::out_of_memory, "out of memory adding hex %u to the STC", h + 1);

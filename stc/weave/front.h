@@ -15,6 +15,7 @@ using FrontQuadId = Id<struct FrontQuadTag>;
 using FrontEdgeId = Id<struct FrontEdgeTag>;
 
 constexpr uint32_t kNoDart = 0xffffffffu;
+constexpr uint32_t kFanBound = 4096;  // no valence is this large; bounds every fan walk
 
 // A whisker: a quad of the front. Corners run counterclockwise seen from the meshed side, so
 // that the normal points away from the void (the surface's own orientation). Dart 4*q + i is
@@ -182,18 +183,37 @@ class Front {
   NodeId dart_node(uint32_t dart) const { return quads_[FrontQuadId(dart >> 2)].n[dart & 3]; }
   // Next dart out of the same node, rotating through the quad before it.
   uint32_t rotate(uint32_t dart) const { return twin((dart & ~3u) | ((dart + 3) & 3)); }
-  uint32_t valence(NodeId v) const;
+  // Inline with find and remaining: the weave's evaluation of candidates calls them per dart.
+  uint32_t valence(NodeId v) const {
+    const uint32_t d0 = nodes_[v].dart;
+    if (d0 == kNoDart) return 0;
+    uint32_t n = 0, dd = d0;
+    do {
+      ++n;
+      dd = rotate(dd);
+    } while (dd != d0 && n < kFanBound);
+    return n;
+  }
   uint32_t node_dart(NodeId v) const { return nodes_[v].dart; }
   bool on_front(NodeId v) const { return v.idx() < nodes_.size() && nodes_[v].dart != kNoDart; }
   bool is_surface_node(NodeId v) const { return nodes_[v].flags & kNodeSurface; }
   size_t num_nodes() const { return nodes_.size(); }
-  NodeId find(NodeId v) const;  // representative after merges (no path compression)
+  NodeId find(NodeId v) const {  // representative after merges (no path compression)
+    uint32_t x = v.idx();
+    for (uint32_t guard = 0; nodes_[NodeId(x)].parent != x && guard < 1u << 30; ++guard)
+      x = nodes_[NodeId(x)].parent;
+    return NodeId(x);
+  }
   const Vec3& xyz(NodeId v) const { return xyz_[v]; }
   // The edge record between u and v (invalid id when none).
   FrontEdgeId edge(NodeId u, NodeId v) const;
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
   // hexes, target of the edge of dart (from the record).
-  int remaining(uint32_t dart) const;
+  int remaining(uint32_t dart) const {
+    const FrontEdgeId e = dart_edge(dart);
+    if (!e.valid()) return 4;
+    return int(edges_[e].target) - int(edges_[e].hexes);
+  }
   // The edge record of a live dart (its quad's cached record; a lookup for a dead quad).
   FrontEdgeId dart_edge(uint32_t dart) const {
     const FrontQuad& f = quads_[FrontQuadId(dart >> 2)];
@@ -327,7 +347,15 @@ class Front {
   void set_dart_edges(uint32_t q);  // quad q's cached edge records, from the edge lists
   uint32_t dart_of(uint32_t q, NodeId v) const;  // dart of quad q starting at v, or kNoDart
 
+  // Reserves room for n items unless the allocator has a byte limit (a hint: on failure the
+  // array grows as it would have, and the failed reservation is not reported as the limit).
+  template <class T>
+  static bool reserve_hint(Vec<T>& v, size_t n) {
+    return v.alloc().limit() == 0 && v.reserve(n);
+  }
+
   Alloc* alloc_;
+  uint32_t reserve_hexes_ = 0;  // hexes the current volume is expected to take (init)
   IdVec<FrontQuadId, FrontQuad> quads_;
   Vec<uint32_t> free_quads_;
   IdVec<NodeId, FrontNode> nodes_;
