@@ -66,17 +66,16 @@ const char* refusal_name(Refusal r) {
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), wedges_(a), hex_corners_(a), hex_refs_(a) {}
+      touched_(a), wedges_(a), hex_corners_(a), hex_ref_next_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
       !nodes_.copy_from(o.nodes_) || !xyz_.copy_from(o.xyz_) || !edges_.copy_from(o.edges_) ||
       !free_edges_.copy_from(o.free_edges_) || !touched_.copy_from(o.touched_) ||
       !wedges_.copy_from(o.wedges_) || !hex_corners_.copy_from(o.hex_corners_) ||
-      !hex_refs_.copy_from(o.hex_refs_))
+      !hex_ref_next_.copy_from(o.hex_ref_next_))
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
-  free_hex_ref_ = o.free_hex_ref_;
   reserve_hexes_ = o.reserve_hexes_;
   live_quads_ = o.live_quads_;
   first_hex_ = o.first_hex_;
@@ -87,6 +86,20 @@ Status Front::copy_from(const Front& o, Diag& d) {
   min_interior_degree_ = o.min_interior_degree_;
   interior_slack_ = o.interior_slack_;
   return Status::ok;
+}
+
+void Front::release() {
+  quads_.reset();
+  free_quads_.reset();
+  nodes_.reset();
+  xyz_.reset();
+  edges_.reset();
+  free_edges_.reset();
+  touched_.reset();
+  wedges_.reset();
+  hex_corners_.reset();
+  hex_ref_next_.reset();
+  live_quads_ = 0;
 }
 
 // ---- setup ------------------------------------------------------------------------------------
@@ -116,8 +129,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   touched_.clear();
   wedges_.clear();
   hex_corners_.clear();
-  hex_refs_.clear();
-  free_hex_ref_ = kNone;
+  hex_ref_next_.clear();
   stats_ = FrontStats{};
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
@@ -210,6 +222,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       (void)reserve_hint(nodes_.raw(), nodes);
       (void)reserve_hint(xyz_.raw(), nodes);
       (void)reserve_hint(hex_corners_, reserve_hexes_);
+      (void)reserve_hint(hex_ref_next_, 8 * size_t(reserve_hexes_));
     }
   }
   return Status::ok;
@@ -1135,42 +1148,36 @@ void Front::fix_node_dart(NodeId v) {
   release_node_hexes(v);
 }
 
-Status Front::add_node_hex(NodeId v, uint32_t h, Diag& d) {
-  uint32_t r;
-  if (free_hex_ref_ != kNone) {
-    r = free_hex_ref_;
-    free_hex_ref_ = hex_refs_[r].next;
-  } else {
-    r = static_cast<uint32_t>(hex_refs_.size());
-    if (!hex_refs_.push_back(HexRef{}))
-      return d.fail(Status::out_of_memory, "out of memory listing the hexes at node %u", v.idx() + 1);
-  }
+Status Front::add_node_hex(NodeId v, uint32_t h, uint32_t c, Diag& d) {
+  const uint32_t hi = h - first_hex_;
+  if (hi >= (1u << 29))
+    return d.fail(Status::limit_exceeded, "more than 2^29 hexes in one front");
+  const uint32_t r = 8 * hi + c;
+  if (r >= hex_ref_next_.size() && !hex_ref_next_.resize(size_t(8) * (hi + 1), kNone))
+    return d.fail(Status::out_of_memory, "out of memory listing the hexes at node %u", v.idx() + 1);
   if (nodes_[v].hexes == kNone) nodes_[v].hexes_tail = r;
-  hex_refs_[r] = HexRef{h, nodes_[v].hexes};
+  hex_ref_next_[r] = nodes_[v].hexes;
   nodes_[v].hexes = r;
   return Status::ok;
 }
 
 void Front::release_node_hexes(NodeId v) {
-  // The whole list joins the free list at once (through its tail): no walk.
+  // The entries stay where they are (one per hex corner, never reused): no walk.
   FrontNode& fn = nodes_[v];
-  if (fn.hexes == kNone) return;
-  hex_refs_[fn.hexes_tail].next = free_hex_ref_;
-  free_hex_ref_ = fn.hexes;
   fn.hexes = kNone;
 }
 
 bool Front::share_hex(NodeId u, NodeId v, uint32_t except) const {
   for (uint32_t r = nodes_[u].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
-    if (hex_refs_[r].hex == except) {
-      r = hex_refs_[r].next;
+    if (ref_hex(r) == except) {
+      r = hex_ref_next_[r];
       continue;
     }
-    const uint32_t hi = hex_refs_[r].hex - first_hex_;
+    const uint32_t hi = r / 8;
     if (hi < hex_corners_.size())
       for (int c = 0; c < 8; ++c)
         if (find(hex_corners_[hi].n[c]) == v) return true;
-    r = hex_refs_[r].next;
+    r = hex_ref_next_[r];
   }
   return false;
 }
@@ -1211,8 +1218,8 @@ bool Front::faces_coincide(const NodeId* from, const NodeId* into, int n, uint32
       const NodeId v = pass ? into[a] : from[a];
       Vec<Side>& dst = pass ? sb : sa;
       for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < 4096; ++g) {
-        const uint32_t h = hex_refs_[r].hex;
-        r = hex_refs_[r].next;
+        const uint32_t h = ref_hex(r);
+        r = hex_ref_next_[r];
         if (h - first_hex_ >= hex_corners_.size()) continue;
         for (uint32_t f = 0; f < 6; ++f) {
           Side sd;
@@ -1254,8 +1261,8 @@ bool Front::interior_face_exists(const NodeId* c4) const {
       want[b - 1] = t;
     }
   for (uint32_t r = nodes_[c4[0]].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
-    const uint32_t h = hex_refs_[r].hex, hi = h - first_hex_;
-    r = hex_refs_[r].next;
+    const uint32_t h = ref_hex(r), hi = h - first_hex_;
+    r = hex_ref_next_[r];
     if (hi >= hex_corners_.size()) continue;
     for (uint32_t f = 0; f < 6; ++f) {
       NodeId got[4];
@@ -1376,7 +1383,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     Hex8 hx;
     for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];
     if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
-    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hp.c[c], h, d));
+    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hp.c[c], h, uint32_t(c), d));
   }
   // Anchor the corners on live darts: a new whisker, an outer quad, or off the front.
   for (int c = 0; c < 8; ++c) {
@@ -1428,7 +1435,7 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
   nodes_[from].edges = kNone;
   // Hex lists: from's hexes are now at into (from's list first).
   if (nodes_[from].hexes != kNone) {
-    hex_refs_[nodes_[from].hexes_tail].next = nodes_[into].hexes;
+    hex_ref_next_[nodes_[from].hexes_tail] = nodes_[into].hexes;
     if (nodes_[into].hexes == kNone) nodes_[into].hexes_tail = nodes_[from].hexes_tail;
     nodes_[into].hexes = nodes_[from].hexes;
     nodes_[from].hexes = kNone;
@@ -1652,7 +1659,7 @@ Status Front::layer(Stc* out, Diag& d) {
     }
     for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hx.n[ec(e, 0)], hx.n[ec(e, 1)], d));
     if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
-    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hx.n[c], h, d));
+    for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hx.n[c], h, uint32_t(c), d));
     stats_.hexes++;
   }
   stats_.by_kind[int(OpKind::layer)]++;
@@ -1876,7 +1883,7 @@ Status Front::validate(Diag& d) const {
         return d.fail(Status::weave_failed, "node %u on the front has no live dart", u.idx() + 1);
       if (nodes_[u].hexes != kNone) {
         uint32_t r = nodes_[u].hexes, g = 0;
-        while (hex_refs_[r].next != kNone && ++g < (1u << 20)) r = hex_refs_[r].next;
+        while (hex_ref_next_[r] != kNone && ++g < (1u << 20)) r = hex_ref_next_[r];
         if (r != nodes_[u].hexes_tail)
           return d.fail(Status::weave_failed, "node %u: its hex list ends at %u, not at its tail %u",
                         u.idx() + 1, r, nodes_[u].hexes_tail);

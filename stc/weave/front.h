@@ -148,6 +148,10 @@ class Front {
   Front(const Front&) = delete;
   Front& operator=(const Front&) = delete;
   [[nodiscard]] Status copy_from(const Front& o, Diag& d);
+  // Frees every column (the front is empty until the next init): the weave calls it once the
+  // last volume is kept, before the dual is built, so that its per-node and per-hex columns
+  // do not add to the peak.
+  void release();
 
   // Starts the front of one volume: the given quads of m (outward oriented, closed, checked
   // by check_surface; adj from SurfaceInfo), whiskers on quads QuadId(q). Nodes are global ids:
@@ -306,10 +310,14 @@ class Front {
                rotate(rotate(t)) == at(d >> 2, (d & 3) + 1);
       }
       case OpKind::ring: {
+        // The loop A, T2, T3, T4 of plan_hex, closed in the middle: T3 is reached from A's side
+        // i+1 through T2 and from its side i+3 through T4 (twins are an involution, so this is
+        // plan_hex's test), two short chains of loads instead of one long one; T4 and A are
+        // around the start of d, in cache from the fan walks.
         const uint32_t t2 = twin(at(d >> 2, (d & 3) + 1));
+        const uint32_t u = twin(at(d >> 2, (d & 3) + 3));
         const uint32_t t3 = twin(at(t2 >> 2, (t2 & 3) + 2));
-        const uint32_t t4 = twin(at(t3 >> 2, (t3 & 3) + 2));
-        return twin(at(t4 >> 2, (t4 & 3) + 2)) == at(d >> 2, (d & 3) + 3);
+        return twin(at(u >> 2, (u & 3) + 2)) == at(t3 >> 2, (t3 & 3) + 2);
       }
       default: return true;
     }
@@ -334,7 +342,7 @@ class Front {
   void free_quad(uint32_t q);
   void unlink_edge(NodeId v, uint32_t e);
   bool node_has_corner(NodeId v, uint32_t dart) const;
-  Status add_node_hex(NodeId v, uint32_t h, Diag& d);
+  Status add_node_hex(NodeId v, uint32_t h, uint32_t corner, Diag& d);
   void release_node_hexes(NodeId v);
   // u and v are corners of one hex other than `except` (or of `except` more than once merged).
   bool share_hex(NodeId u, NodeId v, uint32_t except) const;
@@ -365,12 +373,12 @@ class Front {
   Vec<NodeId> touched_;
   Vec<WedgeRecord> wedges_;
   Vec<Hex8> hex_corners_;  // corners of the hexes made by this front (hex first_hex_ + i)
-  // Lists of the hexes at each front node (released when the node leaves the front).
-  struct HexRef {
-    uint32_t hex, next;
-  };
-  Vec<HexRef> hex_refs_;
-  uint32_t free_hex_ref_ = 0xffffffffu;  // free entries of hex_refs_, linked through next
+  // Lists of the hexes at each front node (released when the node leaves the front), through
+  // one entry per hex corner: entry 8 * (h - first_hex_) + c is corner c of hex h, and holds
+  // the next entry of its node's list. Written in hex order, never recycled: a free list of
+  // entries made each new hex wait for a cache miss per corner.
+  Vec<uint32_t> hex_ref_next_;
+  uint32_t ref_hex(uint32_t r) const { return first_hex_ + r / 8; }
   size_t live_quads_ = 0;
   uint32_t first_hex_ = 0, next_hex_ = 0, first_new_node_ = 0;
   BlockId block_;

@@ -1329,6 +1329,7 @@ Status Weaver::keep_volume(uint32_t c, uint32_t first_new) {
 // Resolves merged node ids in the hexes, numbers the interior nodes used in order of first
 // use, and builds the dual.
 Status Weaver::finish() {
+  front_.release();  // kept in parent_ and pos_ (keep_volume); frees it before the dual
   const uint32_t ns = static_cast<uint32_t>(m_.xyz.size());
   const size_t nn = parent_.size();
   Vec<uint32_t> id(alloc_);
@@ -1358,6 +1359,7 @@ Status Weaver::finish() {
     w.blade_apex = NodeId(id[root(w.blade_apex.idx())]);
     for (NodeId& e : w.blade_ends) e = NodeId(id[root(e.idx())]);
   }
+  id.reset(); pos_.reset(); parent_.reset();  // used up: not kept through the dual's peak
   // With wedges the dual is built and checked by the wedge module (their z faces are open).
   if (rep_.wedge_records.empty()) {
     STC_TRY(build_dual(out_, d_));
