@@ -85,6 +85,20 @@ class Vec {
     n_ = 0;
     return append(o.data(), o.size());
   }
+  // Gives back the capacity past size() in place (the allocator's realloc shrinks a block
+  // without copying it). False when the allocator fails; the array is unchanged then.
+  [[nodiscard]] bool shrink_to_fit() {
+    if (n_ == cap_) return true;
+    if (n_ == 0) {
+      reset();
+      return true;
+    }
+    void* q = alloc_->reallocate(p_, cap_ * sizeof(T), n_ * sizeof(T));
+    if (!q) return false;
+    p_ = static_cast<T*>(q);
+    cap_ = n_;
+    return true;
+  }
   void pop_back() { --n_; }
   void clear() { n_ = 0; }
   void reset() {

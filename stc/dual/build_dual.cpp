@@ -236,14 +236,11 @@ Status two_cells(Stc& s, Vec<uint8_t>& rot, bool have_rot, Vec<uint8_t>& firsts,
     if (!D.edge_boundary.resize(ne) || !D.edge_a.resize(ne) || !D.edge_b.resize(ne))
       return d.fail(Status::out_of_memory, "out of memory building the 2-cells");
   }
-  // Columns that grew past their estimate are copied to their exact size (now, while the
-  // scratch of this pass is the largest thing alive, rather than at the end).
+  // Columns that grew past their estimate are cut to their exact size in place (no copy, no
+  // second block alive at once).
   if (D.edge_a.capacity_bytes() > (size_t(ne) + ne / 64 + 64) * sizeof(NodeId)) {
-    IdVec<EdgeId, NodeId> a(s.alloc()), b(s.alloc());
-    if (!a.copy_from(D.edge_a) || !b.copy_from(D.edge_b))
+    if (!D.edge_a.raw().shrink_to_fit() || !D.edge_b.raw().shrink_to_fit())
       return d.fail(Status::out_of_memory, "out of memory building the 2-cells");
-    D.edge_a.raw().swap(a.raw());
-    D.edge_b.raw().swap(b.raw());
   }
   *num_edges = ne;
   return Status::ok;

@@ -223,6 +223,8 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       (void)reserve_hint(xyz_.raw(), nodes);
       (void)reserve_hint(hex_corners_, reserve_hexes_);
       (void)reserve_hint(hex_ref_next_, 8 * size_t(reserve_hexes_));
+      // Edge records are kept (only merges recycle them): about 3 per hex, 2 per quad.
+      (void)reserve_hint(edges_.raw(), 3 * size_t(reserve_hexes_) + 2 * nq);
     }
   }
   return Status::ok;
