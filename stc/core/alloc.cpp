@@ -11,9 +11,10 @@ namespace stc {
 namespace {
 
 // Large blocks (the columns of a million-hex STC) are first touched page by page; on Linux the
-// kernel is asked to back their 2 MiB-aligned interior with huge pages, which cuts the page
-// faults (and the TLB misses of the walks over them) by up to 512 times. Only advice: memory
-// the host allocator gave stays its own, contents and results do not change.
+// kernel is asked to back their 2 MiB-aligned interior with huge pages: one fault per 2 MiB
+// instead of per 4 KiB, and fewer TLB misses in the walks over them (100^3 box: 163.7k ->
+// 142k page faults by this alone; 4 or 8 MiB as the threshold made no difference). Only
+// advice: memory the host allocator gave stays its own, contents and results do not change.
 constexpr size_t kHugeBlock = size_t(8) << 20;
 
 void advise_huge(void* p, size_t bytes) {
