@@ -50,8 +50,10 @@ class Vec {
     cap_ = cap;
     return true;
   }
+  // Growing a non-empty array reserves geometrically, as push_back does: arrays grown a few
+  // items at a time through resize (6 links per new hex) are not reallocated at every step.
   [[nodiscard]] bool resize(size_t n) {
-    if (n > cap_ && !reserve(n)) return false;
+    if (n > cap_ && !reserve(n > cap_ + cap_ / 2 || cap_ == 0 ? n : cap_ + cap_ / 2)) return false;
     n_ = n;
     return true;
   }
@@ -82,6 +84,20 @@ class Vec {
   [[nodiscard]] bool copy_from(const Vec& o) {
     n_ = 0;
     return append(o.data(), o.size());
+  }
+  // Gives back the capacity past size() in place (the allocator's realloc shrinks a block
+  // without copying it). False when the allocator fails; the array is unchanged then.
+  [[nodiscard]] bool shrink_to_fit() {
+    if (n_ == cap_) return true;
+    if (n_ == 0) {
+      reset();
+      return true;
+    }
+    void* q = alloc_->reallocate(p_, cap_ * sizeof(T), n_ * sizeof(T));
+    if (!q) return false;
+    p_ = static_cast<T*>(q);
+    cap_ = n_;
+    return true;
   }
   void pop_back() { --n_; }
   void clear() { n_ = 0; }

@@ -15,6 +15,7 @@ using FrontQuadId = Id<struct FrontQuadTag>;
 using FrontEdgeId = Id<struct FrontEdgeTag>;
 
 constexpr uint32_t kNoDart = 0xffffffffu;
+constexpr uint32_t kFanBound = 4096;  // no valence is this large; bounds every fan walk
 
 // A whisker: a quad of the front. Corners run counterclockwise seen from the meshed side, so
 // that the normal points away from the void (the surface's own orientation). Dart 4*q + i is
@@ -147,6 +148,10 @@ class Front {
   Front(const Front&) = delete;
   Front& operator=(const Front&) = delete;
   [[nodiscard]] Status copy_from(const Front& o, Diag& d);
+  // Frees every column (the front is empty until the next init): the weave calls it once the
+  // last volume is kept, before the dual is built, so that its per-node and per-hex columns
+  // do not add to the peak.
+  void release();
 
   // Starts the front of one volume: the given quads of m (outward oriented, closed, checked
   // by check_surface; adj from SurfaceInfo), whiskers on quads QuadId(q). Nodes are global ids:
@@ -182,18 +187,37 @@ class Front {
   NodeId dart_node(uint32_t dart) const { return quads_[FrontQuadId(dart >> 2)].n[dart & 3]; }
   // Next dart out of the same node, rotating through the quad before it.
   uint32_t rotate(uint32_t dart) const { return twin((dart & ~3u) | ((dart + 3) & 3)); }
-  uint32_t valence(NodeId v) const;
+  // Inline with find and remaining: the weave's evaluation of candidates calls them per dart.
+  uint32_t valence(NodeId v) const {
+    const uint32_t d0 = nodes_[v].dart;
+    if (d0 == kNoDart) return 0;
+    uint32_t n = 0, dd = d0;
+    do {
+      ++n;
+      dd = rotate(dd);
+    } while (dd != d0 && n < kFanBound);
+    return n;
+  }
   uint32_t node_dart(NodeId v) const { return nodes_[v].dart; }
   bool on_front(NodeId v) const { return v.idx() < nodes_.size() && nodes_[v].dart != kNoDart; }
   bool is_surface_node(NodeId v) const { return nodes_[v].flags & kNodeSurface; }
   size_t num_nodes() const { return nodes_.size(); }
-  NodeId find(NodeId v) const;  // representative after merges (no path compression)
+  NodeId find(NodeId v) const {  // representative after merges (no path compression)
+    uint32_t x = v.idx();
+    for (uint32_t guard = 0; nodes_[NodeId(x)].parent != x && guard < 1u << 30; ++guard)
+      x = nodes_[NodeId(x)].parent;
+    return NodeId(x);
+  }
   const Vec3& xyz(NodeId v) const { return xyz_[v]; }
   // The edge record between u and v (invalid id when none).
   FrontEdgeId edge(NodeId u, NodeId v) const;
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
   // hexes, target of the edge of dart (from the record).
-  int remaining(uint32_t dart) const;
+  int remaining(uint32_t dart) const {
+    const FrontEdgeId e = dart_edge(dart);
+    if (!e.valid()) return 4;
+    return int(edges_[e].target) - int(edges_[e].hexes);
+  }
   // The edge record of a live dart (its quad's cached record; a lookup for a dead quad).
   FrontEdgeId dart_edge(uint32_t dart) const {
     const FrontQuad& f = quads_[FrontQuadId(dart >> 2)];
@@ -286,10 +310,14 @@ class Front {
                rotate(rotate(t)) == at(d >> 2, (d & 3) + 1);
       }
       case OpKind::ring: {
+        // The loop A, T2, T3, T4 of plan_hex, closed in the middle: T3 is reached from A's side
+        // i+1 through T2 and from its side i+3 through T4 (twins are an involution, so this is
+        // plan_hex's test), two short chains of loads instead of one long one; T4 and A are
+        // around the start of d, in cache from the fan walks.
         const uint32_t t2 = twin(at(d >> 2, (d & 3) + 1));
+        const uint32_t u = twin(at(d >> 2, (d & 3) + 3));
         const uint32_t t3 = twin(at(t2 >> 2, (t2 & 3) + 2));
-        const uint32_t t4 = twin(at(t3 >> 2, (t3 & 3) + 2));
-        return twin(at(t4 >> 2, (t4 & 3) + 2)) == at(d >> 2, (d & 3) + 3);
+        return twin(at(u >> 2, (u & 3) + 2)) == at(t3 >> 2, (t3 & 3) + 2);
       }
       default: return true;
     }
@@ -314,7 +342,7 @@ class Front {
   void free_quad(uint32_t q);
   void unlink_edge(NodeId v, uint32_t e);
   bool node_has_corner(NodeId v, uint32_t dart) const;
-  Status add_node_hex(NodeId v, uint32_t h, Diag& d);
+  Status add_node_hex(NodeId v, uint32_t h, uint32_t corner, Diag& d);
   void release_node_hexes(NodeId v);
   // u and v are corners of one hex other than `except` (or of `except` more than once merged).
   bool share_hex(NodeId u, NodeId v, uint32_t except) const;
@@ -327,7 +355,15 @@ class Front {
   void set_dart_edges(uint32_t q);  // quad q's cached edge records, from the edge lists
   uint32_t dart_of(uint32_t q, NodeId v) const;  // dart of quad q starting at v, or kNoDart
 
+  // Reserves room for n items unless the allocator has a byte limit (a hint: on failure the
+  // array grows as it would have, and the failed reservation is not reported as the limit).
+  template <class T>
+  static bool reserve_hint(Vec<T>& v, size_t n) {
+    return v.alloc().limit() == 0 && v.reserve(n);
+  }
+
   Alloc* alloc_;
+  uint32_t reserve_hexes_ = 0;  // hexes the current volume is expected to take (init)
   IdVec<FrontQuadId, FrontQuad> quads_;
   Vec<uint32_t> free_quads_;
   IdVec<NodeId, FrontNode> nodes_;
@@ -337,12 +373,12 @@ class Front {
   Vec<NodeId> touched_;
   Vec<WedgeRecord> wedges_;
   Vec<Hex8> hex_corners_;  // corners of the hexes made by this front (hex first_hex_ + i)
-  // Lists of the hexes at each front node (released when the node leaves the front).
-  struct HexRef {
-    uint32_t hex, next;
-  };
-  Vec<HexRef> hex_refs_;
-  uint32_t free_hex_ref_ = 0xffffffffu;  // free entries of hex_refs_, linked through next
+  // Lists of the hexes at each front node (released when the node leaves the front), through
+  // one entry per hex corner: entry 8 * (h - first_hex_) + c is corner c of hex h, and holds
+  // the next entry of its node's list. Written in hex order, never recycled: a free list of
+  // entries made each new hex wait for a cache miss per corner.
+  Vec<uint32_t> hex_ref_next_;
+  uint32_t ref_hex(uint32_t r) const { return first_hex_ + r / 8; }
   size_t live_quads_ = 0;
   uint32_t first_hex_ = 0, next_hex_ = 0, first_new_node_ = 0;
   BlockId block_;
