@@ -124,6 +124,30 @@ bool surface_doublet(const Stc& s, QuadId q, uint32_t k, char* msg, size_t cap) 
   return false;
 }
 
+// A collapse reaching surface quad q merges node p with the corner across the quad. Finds p's
+// corner (a quad without it is refused: the diagonal is unknown) and refuses a surface doublet
+// unless o allows it; then, unless step is null, makes q the step's quad and predicts its loop
+// case. Messages start with fn, then hex h's face `face`, or (face < 0) hex h reaching the surface.
+Status check_surface_collapse(const Stc& s, QuadId q, NodeId p, const WedgeOptions& o, const char* fn,
+                              HexId h, int face, WedgeStep* step, Diag& d) {
+  const Quad4& qd = s.quad_nodes[q];
+  uint32_t k = 0;
+  while (k < 4 && qd.n[k] != p) ++k;
+  if (k == 4) return d.fail(Status::invalid_argument, "%s: quad %u lost a corner", fn, q.idx() + 1);
+  char why[200];
+  if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why)) {
+    if (face >= 0)
+      return d.fail(Status::invalid_argument, "%s: hex %u face %d: %s", fn, h.idx() + 1, face + 1, why);
+    return d.fail(Status::invalid_argument, "%s at hex %u (reaching the surface): %s", fn, h.idx() + 1,
+                  why);
+  }
+  if (step) {
+    step->quad = q;
+    STC_TRY(predict_loop_case(s, q, k & 1u, &step->loop_case, d));
+  }
+  return Status::ok;
+}
+
 uint32_t count_sheets_self(const Stc& s) {
   uint32_t n = 0;
   for (SheetId sh : s.dual.sheet_self_intersecting.ids()) n += s.dual.sheet_self_intersecting[sh] != 0;
@@ -760,15 +784,9 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
   step.node_a = p;
   step.node_b = r;
   step.quad = q;
-  if (q.valid()) {
-    // The quad's corners are the face's corners up to a rotation: find the quad's diagonal.
-    const Quad4& qd = s.quad_nodes[q];
-    uint32_t k = 0;
-    while (k < 4 && qd.n[k] != p) ++k;
-    if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why))
-      return d.fail(Status::invalid_argument, "collapse_face: hex %u face %u: %s", h.idx() + 1, f + 1, why);
-    STC_TRY(predict_loop_case(s, q, k & 1u, &step.loop_case, d));
-  }
+  // The quad's corners are the face's corners up to a rotation: p's corner gives the diagonal.
+  if (q.valid())
+    STC_TRY(check_surface_collapse(s, q, p, o, "collapse_face", h, int(f), &step, d));
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
   s.node_xyz[p] = merged_position(s, surf, p, r);
@@ -887,15 +905,8 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
   step.node_a = y0;
   step.node_b = y2;
   step.quad = qy;
-  if (qy.valid()) {
-    const Quad4& qd = s.quad_nodes[qy];
-    uint32_t k = 0;
-    while (k < 4 && qd.n[k] != y0) ++k;
-    if (!o.allow_surface_doublets && surface_doublet(s, qy, k, why, sizeof why))
-      return d.fail(Status::invalid_argument, "collapse_wedge at hex %u (reaching the surface): %s",
-                    wh.idx() + 1, why);
-    STC_TRY(predict_loop_case(s, qy, k & 1u, &step.loop_case, d));
-  }
+  if (qy.valid())
+    STC_TRY(check_surface_collapse(s, qy, y0, o, "collapse_wedge", wh, -1, &step, d));
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
   // Side faces sharing a blade edge are merged: A joins B and C joins D (Figure 11).
@@ -1050,17 +1061,9 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
   step.node_b = y2[0];
   for (int i = 0; i < 2; ++i) {
     if (!ly[i].is_quad()) continue;
-    const QuadId q = ly[i].quad();
-    const Quad4& qd = s.quad_nodes[q];
-    uint32_t k = 0;
-    while (k < 4 && qd.n[k] != y0[i]) ++k;
-    if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why))
-      return d.fail(Status::invalid_argument,
-                    "collapse_wedge_pair at hex %u (reaching the surface): %s", w[i].hex.idx() + 1, why);
-    if (!step.quad.valid()) {
-      step.quad = q;
-      STC_TRY(predict_loop_case(s, q, k & 1u, &step.loop_case, d));
-    }
+    // The first quad reached is the step's, with its loop case.
+    STC_TRY(check_surface_collapse(s, ly[i].quad(), y0[i], o, "collapse_wedge_pair", w[i].hex, -1,
+                                   step.quad.valid() ? nullptr : &step, d));
   }
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
@@ -1341,19 +1344,8 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
   STC_TRY(surface_node_mask(s, surf, d));
   for (size_t i = 0; i < n; ++i)
     if (ly[i].is_quad()) {
-      const QuadId q = ly[i].quad();
-      const Quad4& qd = s.quad_nodes[q];
-      uint32_t k = 0;
-      while (k < 4 && qd.n[k] != y0[i]) ++k;
-      if (k == 4)
-        return d.fail(Status::invalid_argument, "collapse_wedge_knot: quad %u lost a corner", q.idx() + 1);
-      if (!o.allow_surface_doublets && surface_doublet(s, q, k, why, sizeof why))
-        return d.fail(Status::invalid_argument,
-                      "collapse_wedge_knot at hex %u (reaching the surface): %s", w[i].hex.idx() + 1, why);
-      if (!step.quad.valid()) {
-        step.quad = q;
-        STC_TRY(predict_loop_case(s, q, k & 1u, &step.loop_case, d));
-      }
+      STC_TRY(check_surface_collapse(s, ly[i].quad(), y0[i], o, "collapse_wedge_knot", w[i].hex,
+                                     -1, step.quad.valid() ? nullptr : &step, d));
     }
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));

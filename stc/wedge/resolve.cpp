@@ -142,44 +142,6 @@ Status resolve_one(Stc& s, const Wedge& w, const ResolveOptions& o, const WedgeO
   return Status::ok;
 }
 
-// The counters of a ResolutionReport that the steps change: saved before a step of the knot
-// search and put back when the step is undone, so the report tells only the path taken.
-struct Counts {
-  uint32_t collapsed, driven, met, drives_undone, steps, cases[4], degree2_max;
-  uint32_t quads_collapsed, quads_opened, pillows_before;
-  int32_t hexes_delta;
-};
-
-Counts counts_of(const ResolutionReport& r) {
-  Counts c;
-  c.collapsed = r.collapsed;
-  c.driven = r.driven;
-  c.met = r.met;
-  c.drives_undone = r.drives_undone;
-  c.steps = r.steps;
-  memcpy(c.cases, r.cases, sizeof c.cases);
-  c.degree2_max = r.degree2_max;
-  c.quads_collapsed = r.quads_collapsed;
-  c.quads_opened = r.quads_opened;
-  c.pillows_before = r.pillows_before;
-  c.hexes_delta = r.hexes_delta;
-  return c;
-}
-
-void set_counts(ResolutionReport& r, const Counts& c) {
-  r.collapsed = c.collapsed;
-  r.driven = c.driven;
-  r.met = c.met;
-  r.drives_undone = c.drives_undone;
-  r.steps = c.steps;
-  memcpy(r.cases, c.cases, sizeof c.cases);
-  r.degree2_max = c.degree2_max;
-  r.quads_collapsed = c.quads_collapsed;
-  r.quads_opened = c.quads_opened;
-  r.pillows_before = c.pillows_before;
-  r.hexes_delta = c.hexes_delta;
-}
-
 // What resolve_wedges needs after the wedges are gone, and to undo everything.
 struct Context {
   const ResolveOptions* o = nullptr;
@@ -615,7 +577,7 @@ class KnotSearch {
     if (ml.size() == 0) return Status::ok;
     StcSnapshot here(s_.alloc());
     STC_TRY(here.save(s_, d));
-    const Counts counts = counts_of(r_);
+    const ResolutionCounts counts = r_;
     const uint32_t hexes = count_live_hexes(s_), wedges = count_wedge_hexes(s_);
     for (uint32_t i = 0; i < ml.size() && trials_left_ > 0; ++i) {
       const Move& m = ml[i];
@@ -643,7 +605,7 @@ class KnotSearch {
       STC_TRY(expand(depth + 1, limit, found, d));
       if (*found) return Status::ok;
       if (pillow) --pillows_;
-      set_counts(r_, counts);
+      static_cast<ResolutionCounts&>(r_) = counts;
       STC_TRY(here.restore(s_, d));
     }
     return Status::ok;
@@ -721,7 +683,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   STC_TRY(restore_original());
   if (o.search_trials > 0 && r.wedges > 0) {
     r.searched = true;
-    set_counts(r, Counts{});
+    static_cast<ResolutionCounts&>(r) = ResolutionCounts{};
     uint32_t trials = o.search_trials;
     const uint32_t hexes = count_live_hexes(s);
     if (o.search_work && hexes && o.search_work / hexes < trials)

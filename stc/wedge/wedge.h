@@ -463,9 +463,10 @@ struct SurfaceChange {
   bool added = false;   // false: an input quad collapsed away (or altered); true: new
 };
 
-struct ResolutionReport {
-  explicit ResolutionReport(Alloc& a = default_alloc()) : changes(a) {}
-  uint32_t wedges = 0;           // wedges present at the start
+// The counters of a ResolutionReport that the resolution steps change. They are a base of the
+// report so that the knot search saves them before a step and puts them back when the step is
+// undone (so the report tells only the path taken) with one assignment each.
+struct ResolutionCounts {
   uint32_t collapsed = 0;        // wedges resolved by collapsing to the surface
   uint32_t driven = 0;           // wedges resolved by driving to the surface
   uint32_t met = 0;              // wedges resolved by meeting another wedge
@@ -473,20 +474,25 @@ struct ResolutionReport {
   uint32_t steps = 0;            // collapse and drive steps (pillows not included)
   uint32_t cases[4] = {};        // surface events by LoopCase (index 1..3)
   uint32_t degree2_max = 0;      // the most degree-2 2-cells seen after a step
-  uint32_t degree2_found = 0, degree2_removed = 0, pillows = 0;
   uint32_t quads_collapsed = 0;  // surface quads collapsed by a wedge reaching the surface
   uint32_t quads_opened = 0;     // surface quads opened by a driven wedge's blade
+  uint32_t pillows_before = 0;   // pillows on the knot search's path (a hex, or the whole
+                                 // volume under its surface), not those of remove_degree2
+  int32_t hexes_delta = 0;
+};
+
+struct ResolutionReport : ResolutionCounts {
+  explicit ResolutionReport(Alloc& a = default_alloc()) : changes(a) {}
+  uint32_t wedges = 0;           // wedges present at the start
+  uint32_t degree2_found = 0, degree2_removed = 0, pillows = 0;
   // The boundary against the input quads (as node sets): input quads no longer on it
   // (collapsed, or with a node merged into another) and boundary quads that are not input quads.
   uint32_t quads_removed = 0, quads_added = 0;
-  int32_t hexes_delta = 0;
   // Nodes of the changed boundary put back on the input surface (place_surface_nodes): input
   // nodes the operations had moved, restored exactly; other boundary nodes, projected.
   uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
   bool searched = false;         // one at a time failed and the knot search ran
   uint32_t search_trials = 0;    // steps the knot search tried
-  uint32_t pillows_before = 0;   // pillows on the knot search's path (a hex, or the whole
-                                 // volume under its surface), not those of remove_degree2
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
 };
