@@ -290,3 +290,29 @@ TEST_CASE("collapse: an interior face on a blind chord: the two wedges meet and 
   printf("  ring removed: %u hexes, sheets %zu -> %zu, loops %zu -> %zu\n", count_live_hexes(s),
          sheets0, s.dual.num_sheets(), loops0, s.dual.num_loops());
 }
+
+TEST_CASE("collapse: a surface quad without the kept corner is refused, nothing changed") {
+  // A state no operation makes (the quad on a hex face lost one of the face's nodes): the
+  // quad's diagonal cannot be found, so the collapse must refuse before reading past the quad.
+  Stc s;
+  build_box(s);
+  const HexId top(box_hex(1, 1, 3));
+  const HalfFaceId face = half_face(top, 5);
+  REQUIRE(s.link[face].is_quad());
+  const QuadId q = s.link[face].quad();
+  const NodeId p = s.hex_nodes[top].n[hex::kFaceCorners[5][0]];
+  Quad4& qd = s.quad_nodes[q];
+  for (int i = 0; i < 4; ++i)
+    if (qd.n[i] == p) qd.n[i] = box_node(0, 0, 0);
+  StcSnapshot before;
+  Diag d;
+  REQUIRE_OK(before.save(s, d));
+  WedgeOptions o;
+  o.validate = false;
+  WedgeStep st;
+  CHECK(collapse_face(s, face, 0, o, st, d) == Status::invalid_argument);
+  char want[80];
+  snprintf(want, sizeof want, "collapse_face: quad %u lost a corner", q.idx() + 1);
+  CHECK(std::string(d.message()) == want);
+  CHECK(before.same_as(s));
+}
