@@ -632,6 +632,17 @@ class Weaver {
   Vec<double> est_;      // estimated hexes of each volume
   Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
   uint32_t stamp_now_ = 0;
+  // evaluate() depends only on front_ and queue_mode_: epoch_ changes with either, and a node
+  // whose queued entry was evaluated in the current epoch (evald_) is not evaluated again when
+  // popped (the same front and mode give the same candidate).
+  Vec<uint32_t> evald_;
+  uint32_t epoch_ = 1;
+  void new_epoch() {
+    if (++epoch_ == 0) {  // wrapped: forget every stamp
+      for (uint32_t& e : evald_) e = 0;
+      epoch_ = 1;
+    }
+  }
   // Testing closings (WeaveOptions::resolve): the volume being woven, the closings it may still
   // test, and the rank of the closing the last search applied (-1: not rated).
   uint32_t cur_comp_ = 0;
@@ -675,6 +686,7 @@ Status Weaver::step(Op op) {
                    "left and %zu hexes",
                    (unsigned long long)max_steps_, front_.num_front_quads(),
                    out_.hex_nodes.size());
+  new_epoch();  // before apply: a failed operation may have changed the front
   STC_TRY(front_.apply(op, &out_, d_));
   if ((steps_ & 15) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
   if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes)
@@ -709,13 +721,15 @@ Status Weaver::refresh_touched() {
     }
   }
   t.clear();
-  if (!queue_.grow(front_.num_nodes()) || !stamp_.resize(front_.num_nodes(), 0))
+  if (!queue_.grow(front_.num_nodes()) || !stamp_.resize(front_.num_nodes(), 0) ||
+      !evald_.resize(front_.num_nodes(), 0))
     return d_.fail(Status::out_of_memory, "out of memory");
   ++stamp_now_;
   for (NodeId v : scratch_) {
     if (stamp_[v.idx()] == stamp_now_) continue;  // each node once per refresh
     stamp_[v.idx()] = stamp_now_;
     const Candidate c = evaluate(front_, v, queue_mode_);
+    evald_[v.idx()] = epoch_;
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
@@ -1058,6 +1072,7 @@ Status Weaver::restore_volume(uint32_t c, uint32_t h0) {
   const SurfaceComponent& comp = info_.comps[c];
   STC_TRY(drop_volume(c, h0));
   STC_TRY(front_.copy_from(saved_front_, d_));
+  new_epoch();
   const size_t nh = saved_hexes_.size();
   if (!out_.hex_nodes.resize(h0 + nh) || !out_.hex_flags.resize(h0 + nh) ||
       !out_.hex_block.resize(h0 + nh) || !out_.link.resize(6 * (h0 + nh)))
@@ -1173,6 +1188,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   STC_TRY(front_.init(m_, info_.adj.data(), info_.comp_quads.data() + comp.first, comp.count,
                       first_new, static_cast<uint32_t>(out_.hex_nodes.size()), BlockId(c), d_));
   if (!queue_.reset(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
+  new_epoch();
   if (comp.count <= opt_.search_start_front && opt_.search_states) {
     // A small volume is closed by the search from the start: the greedy's choices on a tiny
     // irregular surface mostly make it harder.
@@ -1219,7 +1235,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
                      "(%.0f) and surface quads (%zu front quads left)",
                      c + 1, hex_cap, est_[c], front_.num_front_quads());
     const bool growth_ok = front_.num_front_quads() < growth_cap;
-    if (growth_ok != queue_mode_.allow_growth) queue_mode_.allow_growth = growth_ok;
+    if (growth_ok != queue_mode_.allow_growth) {
+      queue_mode_.allow_growth = growth_ok;
+      new_epoch();
+    }
     uint32_t v;
     Op op;
     bool have = false;
@@ -1227,7 +1246,12 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       // Entries are refreshed after every operation, but re-evaluate: the popped node's best
       // operation is applied when it still has the score it was queued with, and requeued
       // with its new score otherwise (the state does not change meanwhile, so this ends).
+      if (v < evald_.size() && evald_[v] == epoch_) {
+        have = true;  // queued in this epoch: evaluating again gives the same operation
+        break;
+      }
       const Candidate cnd = evaluate(front_, NodeId(v), queue_mode_);
+      if (v < evald_.size()) evald_[v] = epoch_;
       if (cnd.op.kind == OpKind::none) continue;
       if (cnd.op.kind == op.kind && cnd.op.dart == op.dart) {
         have = true;
