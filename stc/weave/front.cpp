@@ -1052,8 +1052,25 @@ bool Front::check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const {
            (!no_irregular || fx.irregular == 0);
   };
   switch (op.kind) {
+    case OpKind::close5:
+      // Every side of the quad leaves the front with the hex (held by it and a side face):
+      // without irregular edges, effect_of_hex gives up on the first one not exactly one hex
+      // short of its target. Most close5 plans end there (a box weave: 14 a hex, nearly none
+      // exact), so test the four cached records before laying out the plan.
+      if (no_irregular && quad_alive(op.dart >> 2)) {
+        const FrontQuad& q = quads_[FrontQuadId(op.dart >> 2)];
+        for (int j = 0; j < 4; ++j) {
+          const FrontEdgeId e(q.edge[j]);
+          if (e.valid() && int(edges_[e].target) - int(edges_[e].hexes) != 1) {
+            fx = OpEffect{};
+            fx.refusal = Refusal::shape;
+            return false;
+          }
+        }
+      }
+      [[fallthrough]];
     case OpKind::cross: case OpKind::blind: case OpKind::strip: case OpKind::cap:
-    case OpKind::ring: case OpKind::close5: case OpKind::pillow: {
+    case OpKind::ring: case OpKind::pillow: {
       HexPlan hp;
       fx = plan_hex(op, hp, no_irregular ? 2 : 1);
       return exact();
