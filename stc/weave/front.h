@@ -166,7 +166,8 @@ class Front {
   // past its target, and (no_irregular) no irregular edge; then fx is check(op). Cheaper than
   // check() for hex placements that are not exact: their validity is not decided.
   bool check_exact(Op op, bool no_irregular, OpEffect& fx) const {
-    if (!may_fit(op)) {  // the usual answer, without a call
+    if ((no_irregular && op.kind == OpKind::ring && !ring_sides_exact(op.dart)) ||
+        !may_fit(op)) {  // the usual answer, without a call
       fx = OpEffect{};
       fx.refusal = Refusal::shape;
       return false;
@@ -298,6 +299,22 @@ class Front {
   bool check_exact_planned(Op op, bool no_irregular, OpEffect& fx) const;
   // False when plan_hex would refuse op for its shape at once: a dead dart, or the front
   // around the dart lacks the valence-3 fans (cross, cap) or the loop of four (ring) it needs.
+  // A ring's quad A (the quad of d) shares its sides i+1 and i+3 with two other covered
+  // quads (hex faces 2 with 1 and 0): those edges leave the front, and without irregular edges
+  // effect_of_hex gives up on one not exactly one hex short of its target. Its cached records
+  // are the ones effect_of_hex reads (face 2 is mapped after faces 0 and 1; face 3 shares no
+  // edge with it). The side at the start of d was just read by the weave's fan walk: checked
+  // first, before may_fit's chains of twins.
+  bool ring_sides_exact(uint32_t d) const {
+    if (d == kNoDart || !quad_alive(d >> 2)) return true;  // may_fit decides
+    const FrontQuad& q = quads_[FrontQuadId(d >> 2)];
+    const uint32_t sides[2] = {(d + 3) & 3, (d + 1) & 3};
+    for (uint32_t s : sides) {
+      const FrontEdgeId e(q.edge[s]);
+      if (e.valid() && int(edges_[e].target) - int(edges_[e].hexes) != 1) return false;
+    }
+    return true;
+  }
   bool may_fit(Op op) const {
     const uint32_t d = op.dart;
     if (d == kNoDart || !quad_alive(d >> 2)) return false;
