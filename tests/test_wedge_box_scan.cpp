@@ -116,8 +116,16 @@ void report(const char* name, const Scan& sc) {
 
 }  // namespace
 
+// Unoptimised builds (the sanitizer run: 723 s for the whole file, ~50x Release) scan the 2x2x2
+// box and the smaller thin boxes only, for memory errors; the Release suite scans them all.
+#ifdef NDEBUG
+constexpr uint32_t kLargestCube = 3, kThinBoxes = 8;
+#else
+constexpr uint32_t kLargestCube = 2, kThinBoxes = 5;
+#endif
+
 TEST_CASE("box scan: two collapses in the 2x2x2 and 3x3x3 boxes, validated after each") {
-  for (uint32_t n = 2; n <= 3; ++n)
+  for (uint32_t n = 2; n <= kLargestCube; ++n)
     for (int doublets = 0; doublets < 2; ++doublets)
       for (int interior2 = 0; interior2 < 2; ++interior2) {
         const Scan sc = scan_box(n, n, n, doublets, interior2);
@@ -134,7 +142,8 @@ TEST_CASE("box scan: thin boxes (hexes with two or more surface faces)") {
   const uint32_t dims[][3] = {{1, 1, 1}, {1, 1, 2}, {1, 1, 3}, {1, 2, 2},
                               {1, 2, 3}, {1, 3, 3}, {2, 2, 3}, {2, 3, 4}};
   uint32_t accepted = 0;
-  for (const auto& b : dims)
+  for (uint32_t i = 0; i < kThinBoxes; ++i) {
+    const uint32_t* b = dims[i];
     for (int doublets = 0; doublets < 2; ++doublets)
       for (int interior2 = 0; interior2 < 2; ++interior2) {
         const Scan sc = scan_box(b[0], b[1], b[2], doublets, interior2);
@@ -145,11 +154,12 @@ TEST_CASE("box scan: thin boxes (hexes with two or more surface faces)") {
         accepted += sc.seconds_ok;
         CHECK(sc.errors.empty());
       }
+  }
   CHECK(accepted > 0);
 }
 
 TEST_CASE("box scan: the first wedge collapsed one or two steps on before the second collapse") {
-  for (uint32_t n = 2; n <= 3; ++n)
+  for (uint32_t n = 2; n <= kLargestCube; ++n)
     for (uint32_t between = 1; between <= 2; ++between)
       for (int doublets = 0; doublets < 2; ++doublets) {
         const Scan sc = scan_box(n, n, n, doublets, true, between);
