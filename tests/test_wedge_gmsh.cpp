@@ -66,22 +66,30 @@ void check_stuck_knot(Stc& s, const Vec<Wedge>& ws) {
   CHECK(snap.same_as(s));
 }
 
+// Weaves the named gmsh surface (false when ../shared is absent), checks that it closes with
+// `hexes` hexes and a knot of four wedges that no single move resolves, and lists them in ws.
+bool weave_stuck_knot(const char* name, uint32_t hexes, Stc& s, Vec<Wedge>& ws) {
+  WeaveReport wr;
+  if (!weave_first(name, s, wr)) return false;
+  CHECK(wr.wedges == 4);
+  REQUIRE(count_live_hexes(s) == hexes);
+  Diag d;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  REQUIRE(ws.size() == 4);
+  check_stuck_knot(s, ws);
+  return true;
+}
+
 }  // namespace
 
 TEST_CASE("gmsh: sphere_coarse's knot of four wedges collapses at once into four one layer out") {
   Stc s;
-  WeaveReport wr;
-  if (!weave_first("sphere_coarse.obj", s, wr)) {
+  Vec<Wedge> ws;
+  if (!weave_stuck_knot("sphere_coarse.obj", 943, s, ws)) {
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return;
   }
-  CHECK(wr.wedges == 4);
-  REQUIRE(count_live_hexes(s) == 943);
   Diag d;
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  REQUIRE(ws.size() == 4);
-  check_stuck_knot(s, ws);
   // Two bases lie on sides of the knot (940's on 941's side d, 942's on 940's side b), two face
   // each other (941, 943): collapsing all four folds the two faces at the ends of the base paths
   // and a face of a third hex whose nodes the merges join; the knot is gone, four wedges remain
@@ -125,18 +133,12 @@ TEST_CASE("gmsh: sphere_coarse's knot of four wedges collapses at once into four
 
 TEST_CASE("gmsh: cube_coarse's knot does not collapse (a hex would be folded twice) and does not resolve") {
   Stc s;
-  WeaveReport wr;
-  if (!weave_first("cube_coarse.obj", s, wr)) {
+  Vec<Wedge> ws;
+  if (!weave_stuck_knot("cube_coarse.obj", 217, s, ws)) {
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return;
   }
-  CHECK(wr.wedges == 4);
-  REQUIRE(count_live_hexes(s) == 217);
   Diag d;
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  REQUIRE(ws.size() == 4);
-  check_stuck_knot(s, ws);
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   // Hex 213 is across the base of the wedge at hex 215 and at the end of the path from the base

@@ -1137,6 +1137,18 @@ int folded_face(const Stc& s, HexId h) {
   return -2;
 }
 
+// Makes hex h a wedge whose open wedge face is its local face f: the first two new wedges of a
+// step are step.next and step.second, *made counts them.
+Status mark_new_wedge(Stc& s, HexId h, uint32_t f, int* made, WedgeStep& step, Diag& d) {
+  s.hex_flags[h] |= kHexWedge;
+  Wedge nw;
+  STC_TRY(describe_wedge(s, h, f, nw, d));
+  if (*made == 0) step.next = nw;
+  else if (*made == 1) step.second = nw;
+  ++*made;
+  return Status::ok;
+}
+
 // Every live hex that is not a wedge and has a folded face: the face is opened (its quad removed,
 // or the hex across made a wedge too) and the hex made a wedge. *made counts the new wedges
 // (step.next and step.second are the first two).
@@ -1168,15 +1180,8 @@ Status fold_merged_faces(Stc& s, int* made, WedgeStep& step, Diag& d) {
     s.link[hf] = Link::open();
     const HexId hs[2] = {h, h2};
     const uint32_t fs[2] = {uint32_t(f), l.is_half_face() ? local_face(l.half_face()) : 0u};
-    for (int k = 0; k < 2; ++k) {
-      if (!hs[k].valid()) continue;
-      s.hex_flags[hs[k]] |= kHexWedge;
-      Wedge nw;
-      STC_TRY(describe_wedge(s, hs[k], fs[k], nw, d));
-      if (*made == 0) step.next = nw;
-      else if (*made == 1) step.second = nw;
-      ++*made;
-    }
+    for (int k = 0; k < 2; ++k)
+      if (hs[k].valid()) STC_TRY(mark_new_wedge(s, hs[k], fs[k], made, step, d));
   }
   return Status::ok;
 }
@@ -1394,12 +1399,7 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
     const HalfFaceId g = ly[i].half_face();
     const HexId prev = hex_of(g);
     s.link[g] = Link::open();
-    s.hex_flags[prev] |= kHexWedge;
-    Wedge nw;
-    st = describe_wedge(s, prev, local_face(g), nw, d);
-    if (made == 0) step.next = nw;
-    else if (made == 1) step.second = nw;
-    ++made;
+    st = mark_new_wedge(s, prev, local_face(g), &made, step, d);
   }
   for (size_t k = 0; k < nfold && st == Status::ok; ++k) {
     const HalfFaceId g = folds[k].half_face();
@@ -1410,12 +1410,7 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
                   "not handled", h.idx() + 1);
       break;
     }
-    s.hex_flags[h] |= kHexWedge;
-    Wedge nw;
-    st = describe_wedge(s, h, local_face(g), nw, d);
-    if (made == 0) step.next = nw;
-    else if (made == 1) step.second = nw;
-    ++made;
+    st = mark_new_wedge(s, h, local_face(g), &made, step, d);
   }
   // The merges may fold a face of a hex outside the knot (two of its nodes, diagonal on that
   // face, merged): that face collapses as collapse_face collapses one, and the hex (and the hex
