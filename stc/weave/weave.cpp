@@ -1243,9 +1243,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     Op op;
     bool have = false;
     while (queue_.pop(&v, &op)) {
-      // Entries are refreshed after every operation, but re-evaluate: the popped node's best
-      // operation is applied when it still has the score it was queued with, and requeued
-      // with its new score otherwise (the state does not change meanwhile, so this ends).
+      // Entries are refreshed after every operation; a node queued before the last change of
+      // the front or mode is evaluated again: its best operation is applied when it still has
+      // the score it was queued with, and requeued with its new score otherwise (the state
+      // does not change meanwhile, so this ends).
       if (v < evald_.size() && evald_[v] == epoch_) {
         have = true;  // queued in this epoch: evaluating again gives the same operation
         break;
