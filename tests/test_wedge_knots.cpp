@@ -79,7 +79,7 @@ TEST_CASE("knots: the one-at-a-time pass fails on a knot of four wedges in five 
   o.search_trials = 0;
   ResolutionReport r;
   const Status st = resolve_wedges(s, o, r, d);
-  CHECK(st == Status::invalid_argument);
+  CHECK(st == Status::wedge_stuck);
   CHECK_MESSAGE(std::string(d.message()).find("would be glued to itself") != std::string::npos,
                 d.message());
   CHECK_FALSE(r.searched);
@@ -88,7 +88,7 @@ TEST_CASE("knots: the one-at-a-time pass fails on a knot of four wedges in five 
   // A bound too small for the search: the same failure, the STC as it was.
   o.search_trials = 8;
   const Status st2 = resolve_wedges(s, o, r, d);
-  CHECK(st2 == Status::invalid_argument);
+  CHECK(st2 == Status::wedge_stuck);
   CHECK(r.searched);
   CHECK(r.search_trials == 8);
   CHECK_MESSAGE(std::string(d.message()).find("no knot search path resolves in 8 trials") !=

@@ -255,6 +255,10 @@ Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
       d.clear();
     }
     if (!done) {
+      // A refused move (invalid_argument: the collapse would glue a hex to itself or pinch the
+      // surface) is a way that is closed, not a bad argument: with no way left for any wedge,
+      // the resolution is stuck.
+      if (first_failure == Status::invalid_argument) first_failure = Status::wedge_stuck;
       d.fail(first_failure, "%s", first_diag.message());
       d.prefix("resolving the wedge at hex %u (apex node %u, %s; none of the %zu wedges left "
                "resolves): ",
@@ -291,6 +295,7 @@ struct Move {
   DriveCandidate c;
   HexId pillow;  // pillow_hex: the hex a collapse of w would glue to itself
   Wedge w2;      // collapse_pair: the other wedge
+  bool doublets = false;  // collapse: a node of surface valence two may be left (see moves)
   uint8_t knot_n = 0;  // collapse_knot: the knot's wedges
   Wedge knot[8];
 };
@@ -424,6 +429,16 @@ class KnotSearch {
         m.rank = ends ? 0 : 1;
         m.w = w;
         ml.add(m);
+        // A collapse to the surface that leaves a node of surface valence two, last: the
+        // collapse of another wedge may take a quad from the node's other side as well (two
+        // wedges glued side to side under the surface, each collapse refused alone). A doublet
+        // still there at the end fails finish_resolution's strict check (a digon of two
+        // surface quads), hence only with that check.
+        if (ly.is_quad() && o.remove_degree2) {
+          m.rank = 3;
+          m.doublets = true;
+          ml.add(m);
+        }
       }
       if (o.strategy == ResolveStrategy::collapse_only) continue;
       DriveCandidates c;
@@ -507,7 +522,12 @@ class KnotSearch {
     step.index = depth;
     switch (m.kind) {
       case MoveKind::open: return open_face(s_, m.w, *cx_.wo, step, d);
-      case MoveKind::collapse: return collapse_wedge(s_, m.w, *cx_.wo, step, d);
+      case MoveKind::collapse: {
+        if (!m.doublets) return collapse_wedge(s_, m.w, *cx_.wo, step, d);
+        WedgeOptions o = *cx_.wo;
+        o.allow_surface_doublets = true;
+        return collapse_wedge(s_, m.w, o, step, d);
+      }
       case MoveKind::drive: return drive_wedge(s_, m.w, m.c, *cx_.wo, step, d);
       case MoveKind::pillow_hex: return pillow_hex(s_, m.pillow, *cx_.wo, step, d);
       case MoveKind::collapse_pair: return collapse_wedge_pair(s_, m.w, m.w2, *cx_.wo, step, d);
