@@ -279,7 +279,8 @@ Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
 // interleaving single steps of different wedges: a drive of one moves its side faces off the
 // other's base chord, after which that one collapses. The search tries, depth first with an
 // iteratively deepened bound on the steps, every wedge and every operation for it (collapse one
-// hex, open the blade on the surface, drive straight, left, right or by another candidate),
+// hex, the same to the surface even when it leaves a node of surface valence two, open the
+// blade on the surface, drive straight, left, right or by another candidate),
 // each step validated and undone when the path below it fails; a state with no wedge left is a
 // success only if finish_resolution accepts it. Bounded by a count of steps tried.
 
