@@ -120,6 +120,12 @@ TEST_CASE("plantri hard: c3_F08_00000's two wedges each leave a surface doublet 
   check_finished(s);
   CHECK(count_live_hexes(s) == 7);
 
+#ifndef NDEBUG
+  // Unoptimised (the sanitizer build): the weave's closing tests are ~20x slower; the knot
+  // search above ran, the Release suite weaves as `stc weave` does.
+  MESSAGE("debug build: the weave with closing tests is left to the Release suite");
+  return;
+#endif
   // As `stc weave` does it, twice: the same mesh.
   Stc a, b;
   ResolutionReport ra, rb;
@@ -159,6 +165,10 @@ TEST_CASE("plantri hard: c3_F14_00000's first closing is stuck (not invalid_argu
     CHECK_MESSAGE(std::string(d.message()).find("none of the") != std::string::npos, d.message());
     CHECK(snap.same_as(s));
   }
+#ifndef NDEBUG
+  MESSAGE("debug build: the weave with closing tests is left to the Release suite");
+  return;
+#endif
   // With closings tested, the weave keeps one (from a layer on the surface) whose wedges resolve
   // by the knot search's doublet collapses.
   Stc s;
