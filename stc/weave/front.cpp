@@ -357,21 +357,14 @@ struct ShapeTable {
 // an exact one passes every check as in the plain order.
 bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const {
   static const ShapeTable table;  // built once (thread-safe static initialisation)
-  uint8_t cover_mask = 0, fresh_mask = 0;
-  for (int f = 0; f < 6; ++f) cover_mask = uint8_t(cover_mask | (hp.cover[f] >= 0 ? 1u << f : 0u));
-  for (int c = 0; c < 8; ++c) fresh_mask = uint8_t(fresh_mask | (hp.fresh[c] ? 1u << c : 0u));
-  HexShape own;
-  const HexShape* sp = &table.kind[int(kind) < kOpKinds ? int(kind) : 0];
-  if (sp->cover_mask != cover_mask || sp->fresh_mask != fresh_mask) {
-    make_shape(cover_mask, fresh_mask, own);
-    sp = &own;
-  }
-  const HexShape& sh = *sp;
+  // plan_hex, the only caller, lays out exactly its kind's pattern (covered faces, new corners).
+  const HexShape& sh = table.kind[int(kind) < kOpKinds ? int(kind) : 0];
   fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
   const auto corners_and_covers = [&]() {
     // New corners get distinct stand-ins that no node id reaches; then all 28 pairs at once.
     uint32_t x[8];
-    for (int c = 0; c < 8; ++c) x[c] = hp.fresh[c] ? 0xfffffff0u + uint32_t(c) : hp.c[c].idx();
+    for (int c = 0; c < 8; ++c)
+      x[c] = (sh.fresh_mask >> c) & 1 ? 0xfffffff0u + uint32_t(c) : hp.c[c].idx();
     bool repeated = false;
     for (int a = 1; a < 8; ++a)
       for (int b = 0; b < a; ++b) repeated |= x[a] == x[b];

@@ -575,7 +575,7 @@ class Weaver {
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
-        search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_), trial_front_(alloc_),
+        search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
         rated_(alloc_), first_plan_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
         saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
@@ -630,11 +630,10 @@ class Weaver {
   uint64_t next_progress_ = 0;
   EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
   Vec<double> est_;      // estimated hexes of each volume
-  Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
-  uint32_t stamp_now_ = 0;
   // evaluate() depends only on front_ and queue_mode_: epoch_ changes with either, and a node
   // whose queued entry was evaluated in the current epoch (evald_) is not evaluated again when
-  // popped (the same front and mode give the same candidate).
+  // popped (the same front and mode give the same candidate). refresh_touched starts an epoch
+  // of its own, so that evald_ also says which nodes it has evaluated already.
   Vec<uint32_t> evald_;
   uint32_t epoch_ = 1;
   void new_epoch() {
@@ -721,15 +720,16 @@ Status Weaver::refresh_touched() {
     }
   }
   t.clear();
-  if (!queue_.grow(front_.num_nodes()) || !stamp_.resize(front_.num_nodes(), 0) ||
-      !evald_.resize(front_.num_nodes(), 0))
+  if (!queue_.grow(front_.num_nodes()) || !evald_.resize(front_.num_nodes(), 0))
     return d_.fail(Status::out_of_memory, "out of memory");
-  ++stamp_now_;
+  // An epoch of its own: no node is marked yet, so each is evaluated once here (a node popped
+  // and evaluated since the front last changed is evaluated again at its next pop: the same
+  // candidate, as before).
+  new_epoch();
   for (NodeId v : scratch_) {
-    if (stamp_[v.idx()] == stamp_now_) continue;  // each node once per refresh
-    stamp_[v.idx()] = stamp_now_;
-    const Candidate c = evaluate(front_, v, queue_mode_);
+    if (evald_[v.idx()] == epoch_) continue;  // each node once per refresh
     evald_[v.idx()] = epoch_;
+    const Candidate c = evaluate(front_, v, queue_mode_);
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
