@@ -212,18 +212,25 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
   const uint32_t d0 = f.node_dart(v);
   if (d0 == kNoDart) return best;
   const bool io = m.ideal_only;
-  const uint32_t val = f.valence(v);
-  // Remaining hexes of each edge at v, looked up once.
+  // One walk around v (Front::valence's): the first 16 darts and the remaining hexes of their
+  // edges, kept for the loop below.
+  uint32_t darts[16];
   int rem[16];
-  const uint32_t nv = val < 16 ? val : 16;
-  uint32_t dd = d0;
+  uint32_t val = 0;
   int convex = 0;
-  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
-    rem[n] = f.remaining(dd);
-    convex += rem[n] == 1;
+  for (uint32_t dd = d0;;) {
+    if (val < 16) {
+      darts[val] = dd;
+      rem[val] = f.remaining(dd);
+      convex += rem[val] == 1;
+    }
+    ++val;
+    dd = f.rotate(dd);
+    if (dd == d0 || val >= kFanBound) break;
   }
-  dd = d0;
-  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
+  const uint32_t nv = val < 16 ? val : 16;
+  for (uint32_t n = 0; n < nv; ++n) {
+    const uint32_t dd = darts[n];
     const int r = rem[n];
     if (val == 2 || r <= 0 || !io) consider(f, OpKind::glue, dd, false, m, best);
     if (m.allow_wedges && (val == 2 || !io)) consider(f, OpKind::wedge_glue, dd, false, m, best);
@@ -231,8 +238,7 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
     if (val == 3 && n == 0 && (convex == 3 || !io)) {
       consider(f, OpKind::cross, dd, io, m, best);
       // A quad at v whose corners all have valence 3: the hex closes five of its faces.
-      uint32_t q = dd;
-      for (int k = 0; k < 3; ++k, q = f.rotate(q)) consider(f, OpKind::close5, q, io, m, best);
+      for (int k = 0; k < 3; ++k) consider(f, OpKind::close5, darts[k], io, m, best);
     }
     if (r == 1 || !io) {
       consider(f, OpKind::blind, dd, io, m, best);
