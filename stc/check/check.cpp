@@ -170,7 +170,21 @@ void sort_small(T* b, T* e, Less less) {
 }
 
 
-Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& nc, Diag& d) {
+// face-digon (strict): faces (interior ones once) keyed by each corner and its two neighbours;
+// equal keys of distinct faces are a digon. Gathered in check_corners_and_faces's walk over
+// each node's hex corners (one pass over the corners instead of two), and reported by
+// check_stc in the order of the invariants, after the dual's checks.
+struct DigonKey {
+  uint32_t a, b, hf;
+};
+struct Digons {
+  bool found = false, out_of_memory = false;
+  uint32_t v = 0;
+  DigonKey x{}, y{};
+};
+
+Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& nc, Diag& d,
+                               Digons& dg) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
@@ -255,14 +269,38 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
   const auto same_nodes = [](const Key& a, const Key& b) {
     return a.n[0] == b.n[0] && a.n[1] == b.n[1] && a.n[2] == b.n[2] && a.n[3] == b.n[3];
   };
+  const auto digon_less = [](const DigonKey& x, const DigonKey& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.hf < y.hf;
+  };
   const CornerFaces& cf = corner_faces();
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   Vec<Key> keys(s.alloc());
+  Vec<DigonKey> dkeys(s.alloc());
+  // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
+  // node.
+  bool digons = strict;
   for (uint32_t v = 0; v < nn; ++v) {
     keys.clear();
+    dkeys.clear();
     for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
       const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
       const Hex8& hx = s.hex_nodes[HexId(h)];
+      for (int t = 0; t < 3 && digons; ++t) {
+        const uint32_t f = cf.face[c][t], k = cf.pos[c][t];
+        const HalfFaceId hf = half_face(HexId(h), f);
+        const Link l = s.link[hf];
+        if (l.is_half_face() && l.half_face() < hf) continue;
+        const uint8_t* fc = hex::kFaceCorners[f];
+        uint32_t a = hx.n[fc[(k + 1) & 3]].idx();
+        uint32_t b = hx.n[fc[(k + 3) & 3]].idx();
+        if (b < a) std::swap(a, b);
+        if (!dkeys.push_back(DigonKey{a, b, hf.idx()})) {
+          dg.out_of_memory = true;
+          digons = false;
+        }
+      }
       for (int t = 0; t < 3; ++t) {
         const uint32_t f = cf.face[c][t];
         const uint8_t* fc = hex::kFaceCorners[f];
@@ -312,6 +350,18 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
                         k.n[2] + 1, k.n[3] + 1);
       }
       i = j;
+    }
+    if (!digons) continue;
+    sort_small(dkeys.begin(), dkeys.end(), digon_less);
+    for (size_t i = 0; i + 1 < dkeys.size(); ++i) {
+      const DigonKey &x = dkeys[i], &y = dkeys[i + 1];
+      if (x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
+      dg.found = true;  // the first node with a digon, and its first pair, as reported before
+      dg.v = v;
+      dg.x = x;
+      dg.y = y;
+      digons = false;
+      break;
     }
   }
   return Status::ok;
@@ -992,51 +1042,17 @@ Status check_links(const Stc& s, bool allow_open, Diag& d) {
   return Status::ok;
 }
 
-// Strict: faces (interior ones once) keyed by each corner and its two neighbours; equal keys of
-// distinct faces are a digon. Node by node, from the node's hex corners (no wedge hex here:
-// every corner of a hex is a distinct node), each node's dozen keys sorted in place.
-static Status check_face_digons(const Stc& s, const NodeCorners& nc, Diag& d) {
-  struct Key {
-    uint32_t a, b, hf;
-  };
-  const auto less = [](const Key& x, const Key& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.hf < y.hf;
-  };
-  const CornerFaces& cf = corner_faces();
-  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
-  Vec<Key> keys(s.alloc());
-  for (uint32_t v = 0; v < nn; ++v) {
-    keys.clear();
-    for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
-      const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
-      const Hex8& hx = s.hex_nodes[HexId(h)];
-      for (int t = 0; t < 3; ++t) {
-        const uint32_t f = cf.face[c][t], k = cf.pos[c][t];
-        const HalfFaceId hf = half_face(HexId(h), f);
-        const Link l = s.link[hf];
-        if (l.is_half_face() && l.half_face() < hf) continue;
-        const uint8_t* fc = hex::kFaceCorners[f];
-        uint32_t a = hx.n[fc[(k + 1) & 3]].idx();
-        uint32_t b = hx.n[fc[(k + 3) & 3]].idx();
-        if (b < a) std::swap(a, b);
-        if (!keys.push_back(Key{a, b, hf.idx()}))
-          return d.fail(Status::out_of_memory, "out of memory checking face digons");
-      }
-    }
-    sort_small(keys.begin(), keys.end(), less);
-    for (size_t i = 0; i + 1 < keys.size(); ++i) {
-      const Key &x = keys[i], &y = keys[i + 1];
-      if (x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
-      return broken(d, "face-digon",
-                    "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
-                    "and %u-%u",
-                    x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, v + 1,
-                    x.a + 1, v + 1, x.b + 1);
-    }
-  }
-  return Status::ok;
+// Strict: the face digon check_corners_and_faces found first (node order), if any.
+static Status check_face_digons(const Digons& dg, Diag& d) {
+  if (dg.out_of_memory) return d.fail(Status::out_of_memory, "out of memory checking face digons");
+  if (!dg.found) return Status::ok;
+  const DigonKey &x = dg.x, &y = dg.y;
+  const uint32_t v = dg.v;
+  return broken(d, "face-digon",
+                "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
+                "and %u-%u",
+                x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, v + 1, x.a + 1,
+                v + 1, x.b + 1);
 }
 
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
@@ -1044,7 +1060,10 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   STC_TRY(check_links(s, partial, d));
   NodeCorners nc(s.alloc());
   STC_TRY(node_corners(s, nc, d));
-  STC_TRY(check_corners_and_faces(s, flags, nc, d));
+  Digons dg;
+  STC_TRY(check_corners_and_faces(s, flags, nc, d, dg));
+  nc.start.reset();  // its last user: not kept through the dual's checks
+  nc.items.reset();
   if (!s.dual_valid) return Status::ok;
   STC_TRY(check_dual_sizes(s, d));
   STC_TRY(check_two_cells(s, flags, d));
@@ -1052,7 +1071,7 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
   if (!partial) STC_TRY(check_vertex_links(s, d));
-  if (flags & kCheckStrict) STC_TRY(check_face_digons(s, nc, d));
+  if (flags & kCheckStrict) STC_TRY(check_face_digons(dg, d));
   return Status::ok;
 }
 
