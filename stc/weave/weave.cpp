@@ -212,18 +212,25 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
   const uint32_t d0 = f.node_dart(v);
   if (d0 == kNoDart) return best;
   const bool io = m.ideal_only;
-  const uint32_t val = f.valence(v);
-  // Remaining hexes of each edge at v, looked up once.
+  // One walk around v (Front::valence's): the first 16 darts and the remaining hexes of their
+  // edges, kept for the loop below.
+  uint32_t darts[16];
   int rem[16];
-  const uint32_t nv = val < 16 ? val : 16;
-  uint32_t dd = d0;
+  uint32_t val = 0;
   int convex = 0;
-  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
-    rem[n] = f.remaining(dd);
-    convex += rem[n] == 1;
+  for (uint32_t dd = d0;;) {
+    if (val < 16) {
+      darts[val] = dd;
+      rem[val] = f.remaining(dd);
+      convex += rem[val] == 1;
+    }
+    ++val;
+    dd = f.rotate(dd);
+    if (dd == d0 || val >= kFanBound) break;
   }
-  dd = d0;
-  for (uint32_t n = 0; n < nv; ++n, dd = f.rotate(dd)) {
+  const uint32_t nv = val < 16 ? val : 16;
+  for (uint32_t n = 0; n < nv; ++n) {
+    const uint32_t dd = darts[n];
     const int r = rem[n];
     if (val == 2 || r <= 0 || !io) consider(f, OpKind::glue, dd, false, m, best);
     if (m.allow_wedges && (val == 2 || !io)) consider(f, OpKind::wedge_glue, dd, false, m, best);
@@ -231,8 +238,7 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
     if (val == 3 && n == 0 && (convex == 3 || !io)) {
       consider(f, OpKind::cross, dd, io, m, best);
       // A quad at v whose corners all have valence 3: the hex closes five of its faces.
-      uint32_t q = dd;
-      for (int k = 0; k < 3; ++k, q = f.rotate(q)) consider(f, OpKind::close5, q, io, m, best);
+      for (int k = 0; k < 3; ++k) consider(f, OpKind::close5, darts[k], io, m, best);
     }
     if (r == 1 || !io) {
       consider(f, OpKind::blind, dd, io, m, best);
@@ -575,7 +581,7 @@ class Weaver {
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
-        search_(alloc_), plan_(alloc_), est_(alloc_), stamp_(alloc_), trial_front_(alloc_),
+        search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
         rated_(alloc_), first_plan_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
         saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
@@ -630,11 +636,10 @@ class Weaver {
   uint64_t next_progress_ = 0;
   EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
   Vec<double> est_;      // estimated hexes of each volume
-  Vec<uint32_t> stamp_;  // refresh_touched: nodes already evaluated in this refresh
-  uint32_t stamp_now_ = 0;
   // evaluate() depends only on front_ and queue_mode_: epoch_ changes with either, and a node
   // whose queued entry was evaluated in the current epoch (evald_) is not evaluated again when
-  // popped (the same front and mode give the same candidate).
+  // popped (the same front and mode give the same candidate). refresh_touched starts an epoch
+  // of its own, so that evald_ also says which nodes it has evaluated already.
   Vec<uint32_t> evald_;
   uint32_t epoch_ = 1;
   void new_epoch() {
@@ -721,15 +726,16 @@ Status Weaver::refresh_touched() {
     }
   }
   t.clear();
-  if (!queue_.grow(front_.num_nodes()) || !stamp_.resize(front_.num_nodes(), 0) ||
-      !evald_.resize(front_.num_nodes(), 0))
+  if (!queue_.grow(front_.num_nodes()) || !evald_.resize(front_.num_nodes(), 0))
     return d_.fail(Status::out_of_memory, "out of memory");
-  ++stamp_now_;
+  // An epoch of its own: no node is marked yet, so each is evaluated once here (a node popped
+  // and evaluated since the front last changed is evaluated again at its next pop: the same
+  // candidate, as before).
+  new_epoch();
   for (NodeId v : scratch_) {
-    if (stamp_[v.idx()] == stamp_now_) continue;  // each node once per refresh
-    stamp_[v.idx()] = stamp_now_;
-    const Candidate c = evaluate(front_, v, queue_mode_);
+    if (evald_[v.idx()] == epoch_) continue;  // each node once per refresh
     evald_[v.idx()] = epoch_;
+    const Candidate c = evaluate(front_, v, queue_mode_);
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
