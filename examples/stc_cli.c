@@ -14,7 +14,8 @@ static const char* kUsage =
     "        element variables sheet_1..3, chord_1..3 / scaled_jacobian, \"stc:\" info records\n"
     "  stc weave SURFACE -o OUT.exo [--json] [--force] [--netcdf4] [--no-smooth]\n"
     "        [--max-seconds S] [--validate-each-step] [--resolve auto|collapse|drive|none]\n"
-    "        [--preserve-surface] [--surface-out SURFACE.obj]\n"
+    "        [--preserve-surface] [--surface-out SURFACE.obj] [--boundary-pillow auto|off|always]\n"
+    "        [--pillow-layers N]\n"
     "        Whisker Weaving of a closed quad surface into a hex mesh, smoothed, checked, written\n"
     "        with sheet_1..3, chord_1..3, scaled_jacobian and \"stc:\" info records\n"
     "  stc coarsen MESH.exo --face ELEM:SIDE -o OUT.exo [--json] [--force]\n"
@@ -317,8 +318,10 @@ static int weave_failed_after(stc_context* ctx, int json, const char* in, const 
 static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   static const char* const known[] = {"-o", "--json", "--force", "--netcdf4", "--no-smooth",
                                       "--max-seconds", "--validate-each-step", "--resolve",
-                                      "--preserve-surface", "--surface-out", NULL};
-  static const char* const valued[] = {"-o", "--max-seconds", "--resolve", "--surface-out", NULL};
+                                      "--preserve-surface", "--surface-out", "--boundary-pillow",
+                                      "--pillow-layers", NULL};
+  static const char* const valued[] = {"-o", "--max-seconds", "--resolve", "--surface-out",
+                                       "--boundary-pillow", "--pillow-layers", NULL};
   for (int i = 0; i < argc; ++i)
     if (strncmp(argv[i], "--", 2) == 0 || strcmp(argv[i], "-o") == 0) {
       int ok = 0;
@@ -362,6 +365,20 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     else return usage_error("--resolve takes auto, collapse, drive or none");
   }
   wo.preserve_surface = has_flag(argc, argv, "--preserve-surface");
+  const char* bp = flag_value(argc, argv, "--boundary-pillow");
+  if (bp) {
+    if (strcmp(bp, "auto") == 0) wo.boundary_pillow = STC_PILLOW_WHEN_NEEDED;
+    else if (strcmp(bp, "off") == 0) wo.boundary_pillow = STC_PILLOW_OFF;
+    else if (strcmp(bp, "always") == 0) wo.boundary_pillow = STC_PILLOW_ALWAYS;
+    else return usage_error("--boundary-pillow takes auto, off or always");
+  }
+  const char* pl = flag_value(argc, argv, "--pillow-layers");
+  if (pl) {
+    char* end = NULL;
+    const long n = strtol(pl, &end, 10);
+    if (!end || *end || n < 1 || n > 4) return usage_error("--pillow-layers needs a number 1..4");
+    wo.pillow_layers = (int)n;
+  }
   const char* surface_out = flag_value(argc, argv, "--surface-out");
   stc_status s = stc_read_mesh(ctx, in, STC_FORMAT_AUTO);
   if (s != STC_OK) return report(ctx, s, "weave");
@@ -460,6 +477,20 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
              "\"slide_nodes\": %zu, \"seconds\": %.6f}",
              sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations,
              sr.untangle_iterations, kept_name(sr.kept), sr.slide_nodes, sr.seconds);
+    printf(", \"pillow\": {\"mode\": \"%s\", \"layers\": %zu, \"hexes_before\": %zu, "
+           "\"hexes_after\": %zu, \"boundary_bad_hexes\": %zu, \"trial_inverted\": %zu, "
+           "\"trial_inverted_pillowed\": [%zu, %zu, %zu, %zu], \"trial_min_scaled_jacobian\": %.17g, "
+           "\"trial_min_scaled_jacobian_pillowed\": [%.17g, %.17g, %.17g, %.17g], "
+           "\"trial_seconds\": %.6f}",
+           wo.boundary_pillow == STC_PILLOW_OFF      ? "off"
+           : wo.boundary_pillow == STC_PILLOW_ALWAYS ? "always"
+                                                     : "auto",
+           wr.pillow_layers, wr.hexes_before_pillow, wr.hexes, wr.boundary_bad_hexes,
+           wr.trial_inverted, wr.trial_inverted_pillowed[0], wr.trial_inverted_pillowed[1],
+           wr.trial_inverted_pillowed[2], wr.trial_inverted_pillowed[3],
+           wr.trial_min_scaled_jacobian, wr.trial_min_scaled_jacobian_pillowed[0],
+           wr.trial_min_scaled_jacobian_pillowed[1], wr.trial_min_scaled_jacobian_pillowed[2],
+           wr.trial_min_scaled_jacobian_pillowed[3], wr.trial_seconds);
     printf(", \"checked_against\": \"%s\"", wr.surface_changed ? "modified surface" : "input surface");
     printf(", \"mesh_valid\": %s, \"boundary_equals_surface\": %s, \"check\": ",
            mc.valid ? "true" : "false",

@@ -14,6 +14,7 @@
 
 #include "io_exodus/exodus_io.h"
 #include "stc/geom/mesh_check.h"
+#include "stc/geom/pillow.h"
 #include "stc/geom/quality.h"
 #include "stc/geom/smooth.h"
 #include "stc/core/status.h"
@@ -745,6 +746,23 @@ static Status mark_sliding(const stc::Mesh& m, const stc::Mesh& input, stc::Vec<
   return Status::ok;
 }
 
+// Smooths m (a copy of the current mesh, or of a mesh about to become current) as stc_smooth
+// does: boundary nodes fixed, or, when input (the input surface of a changed boundary) is given,
+// the boundary nodes that are not input nodes sliding on it.
+static Status smooth_on_surface(stc::Mesh& m, const stc::Mesh* input, stc::geom::SmoothOptions so,
+                                stc::geom::SmoothReport& r, stc::Alloc& a, stc::Diag& d) {
+  stc::Vec<uint8_t> fixed(a);
+  stc::geom::SurfaceProjector input_surface(a);
+  Status st = stc::geom::boundary_node_mask(m, fixed, d);
+  if (st == Status::ok && input) {
+    st = mark_sliding(m, *input, fixed, d);
+    if (st == Status::ok) st = input_surface.build(input->xyz, input->quads, d);
+    so.slide_surface = &input_surface;
+  }
+  if (st == Status::ok) st = stc::geom::smooth_mesh(m, fixed, so, r, d);
+  return st;
+}
+
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report) {
   if (!ctx) return STC_ERROR_INVALID_ARGUMENT;
   begin(ctx);
@@ -764,18 +782,9 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   // Smooth a copy, so that a failure leaves the mesh as it was.
   stc::Mesh* m = make<stc::Mesh>(ctx->alloc);
   if (!m) return fail(ctx, Status::out_of_memory, "out of memory");
-  stc::Vec<uint8_t> fixed(ctx->alloc);
   stc::geom::SmoothReport r;
   Status st = m->copy_from(*ctx->mesh, ctx->diag);
-  stc::geom::SurfaceProjector input_surface(ctx->alloc);
-  if (st == Status::ok) st = stc::geom::boundary_node_mask(*m, fixed, ctx->diag);
-  if (st == Status::ok && ctx->input_surface) {
-    st = mark_sliding(*m, *ctx->input_surface, fixed, ctx->diag);
-    if (st == Status::ok)
-      st = input_surface.build(ctx->input_surface->xyz, ctx->input_surface->quads, ctx->diag);
-    so.slide_surface = &input_surface;
-  }
-  if (st == Status::ok) st = stc::geom::smooth_mesh(*m, fixed, so, r, ctx->diag);
+  if (st == Status::ok) st = smooth_on_surface(*m, ctx->input_surface, so, r, ctx->alloc, ctx->diag);
   if (st != Status::ok) {
     destroy(ctx->alloc, m);
     return finish(ctx, st);
@@ -1028,6 +1037,104 @@ stc_status stc_write_sheet_diagrams(stc_context* ctx, const char* dir) {
   return finish(ctx, stc::write_sheet_diagrams(*ctx->dual, dir, ctx->diag));
 }
 
+namespace {
+
+// What the boundary pillow decided and measured (stc_weave_report's pillow fields).
+struct PillowTrial {
+  stc::geom::BoundaryShape shape;
+  stc::geom::BoundaryPillowReport pillow;
+  // Trial smoothings (0 when not run): without the pillow, with 1..4 layers.
+  size_t inverted_without = 0, inverted_with[4] = {};
+  double min_without = 0, min_with[4] = {};
+  double seconds = 0;
+};
+
+// The boundary mesh of m: its nodes and the STC's boundary quads, as stc_write_boundary_obj
+// writes it for the final check.
+Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, stc::Diag& d) {
+  out.clear();
+  if (!out.xyz.copy_from(m.xyz) || !out.quads.copy_from(s.quad_nodes))
+    return d.fail(Status::out_of_memory, "out of memory");
+  return Status::ok;
+}
+
+// STC_PILLOW_WHEN_NEEDED: nothing happens unless a hex has a bad corner fixed by the surface or
+// the placement has an inverted hex (smoothing never makes a mesh worse, so a placement without
+// one keeps none: a box is untouched). Then a copy of the mesh is smoothed as stc_smooth would;
+// when it keeps inverted hexes or bad fixed corners, the STC is pillowed, one layer at a time up
+// to po.layers (a further layer only while the last one left inverted hexes), and each is
+// smoothed the same way. The state kept is the best of these that passes the mesh check against
+// its boundary: fewest inverted hexes, then the highest min scaled Jacobian; the unpillowed mesh
+// when no pillow is strictly better. always: po.layers layers without trials. m is scratch (the
+// caller rebuilds it from s).
+Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::BoundaryPillowOptions& po,
+                       const stc::WedgeOptions& wo, bool always, stc::Mesh& m, PillowTrial& t,
+                       stc::Alloc& a, stc::Diag& d) {
+  STC_TRY(stc::geom::boundary_shape(s, 0.2, t.shape, d));
+  if (always) return stc::geom::pillow_boundary(s, po, wo, t.pillow, d);
+  STC_TRY(mesh_from_stc(s, m, d));
+  stc::geom::QualityStats q;
+  stc::geom::mesh_quality(m, q);
+  if (t.shape.fixed_bad == 0 && q.inverted == 0) return Status::ok;
+  const double t0 = now_seconds();
+  stc::geom::SmoothOptions so;
+  so.laplacian_iterations = 20;  // stc_smooth's defaults
+  stc::geom::SmoothReport r;
+  STC_TRY(smooth_on_surface(m, input, so, r, a, d));
+  t.inverted_without = r.inverted_after;
+  t.min_without = r.min_sj_after;
+  size_t best_inv = r.inverted_after;
+  double best_min = r.min_sj_after;
+  uint32_t best = 0;  // layers of the best state
+  stc::StcSnapshot snap(a), best_snap(a);
+  stc::Mesh* surface = make<stc::Mesh>(a);
+  Status st = surface ? snap.save(s, d) : d.fail(Status::out_of_memory, "out of memory");
+  stc::geom::BoundaryPillowOptions one = po;
+  one.layers = 1;
+  uint32_t made = 0;
+  for (uint32_t layer = 1; layer <= po.layers && st == Status::ok && (layer == 1 || r.inverted_after > 0);
+       ++layer) {
+    stc::geom::BoundaryPillowReport pr;
+    // Each further layer is the thinner one under the boundary (BoundaryPillowOptions::depth).
+    one.depth = po.depth / double(1u << (layer - 1));
+    st = stc::geom::pillow_boundary(s, one, wo, pr, d);
+    if (st != Status::ok) break;
+    made = layer;
+    stc::geom::MeshCheckReport mc;
+    st = mesh_from_stc(s, m, d);
+    if (st == Status::ok) st = smooth_on_surface(m, input, so, r, a, d);
+    if (st == Status::ok) st = boundary_surface(s, m, *surface, d);
+    if (st == Status::ok) st = stc::geom::check_hex_mesh(m, surface, mc, d);
+    if (st != Status::ok || !mc.valid) break;
+    t.inverted_with[layer - 1] = r.inverted_after;
+    t.min_with[layer - 1] = r.min_sj_after;
+    if (r.inverted_after < best_inv || (r.inverted_after == best_inv && r.min_sj_after > best_min)) {
+      best_inv = r.inverted_after;
+      best_min = r.min_sj_after;
+      best = layer;
+      st = best_snap.save(s, d);
+    }
+  }
+  destroy(a, surface);
+  t.seconds = now_seconds() - t0;
+  if (st == Status::out_of_memory) return st;
+  d.clear();  // a pillow that failed its checks is not kept, and is no failure of the weave
+  if (best == made && made > 0) {
+    t.pillow.layers = best;
+    t.pillow.hexes_after = stc::count_live_hexes(s);
+    return Status::ok;
+  }
+  if (best > 0) {
+    t.pillow.layers = best;
+    STC_TRY(best_snap.restore(s, d));
+    t.pillow.hexes_after = stc::count_live_hexes(s);
+    return Status::ok;
+  }
+  return made > 0 || st != Status::ok ? snap.restore(s, d) : Status::ok;
+}
+
+}  // namespace
+
 stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_weave_report* report) {
   if (!ctx) return STC_ERROR_INVALID_ARGUMENT;
   begin(ctx);
@@ -1051,6 +1158,10 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   if (o.max_seconds < 0) return fail(ctx, Status::invalid_argument, "max_seconds must be >= 0");
   if (o.resolve < 0 || o.resolve > STC_RESOLVE_NONE)
     return finish(ctx, ctx->diag.fail(Status::invalid_argument, "stc_weave_options.resolve = %d is not an stc_resolve_strategy", o.resolve));
+  if (o.boundary_pillow < 0 || o.boundary_pillow > STC_PILLOW_ALWAYS)
+    return finish(ctx, ctx->diag.fail(Status::invalid_argument, "stc_weave_options.boundary_pillow = %d is not an stc_boundary_pillow", o.boundary_pillow));
+  if (o.pillow_layers < 0 || o.pillow_layers > 4)
+    return finish(ctx, ctx->diag.fail(Status::invalid_argument, "stc_weave_options.pillow_layers = %d is not in 0..4", o.pillow_layers));
 
   ProgressBridge bridge;
   bridge.host = o.progress;
@@ -1092,6 +1203,16 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
       st = stc::resolve_wedges(*woven, ro, rr, ctx->diag);
       if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }
+  }
+  // The boundary pillow (stc_weave.h says when), on the resolved STC before it becomes a mesh.
+  PillowTrial pt;
+  if (st == Status::ok) pt.pillow.hexes_before = pt.pillow.hexes_after = stc::count_live_hexes(*woven);
+  if (st == Status::ok && o.boundary_pillow != STC_PILLOW_OFF) {
+    stc::geom::BoundaryPillowOptions po;
+    po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 1u;
+    st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
+                         o.boundary_pillow == STC_PILLOW_ALWAYS, *m, pt, ctx->alloc, ctx->diag);
+    if (st == Status::ok) wr.hexes = pt.pillow.hexes_after;
   }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);
   if (st != Status::ok) {
@@ -1137,6 +1258,16 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     r.surface_quads_removed = rr.quads_removed;
     r.surface_quads_added = rr.quads_added;
     r.surface_changed = rr.changes.empty() ? 0 : 1;
+    r.hexes_before_pillow = pt.pillow.hexes_before;
+    r.pillow_layers = pt.pillow.layers;
+    r.boundary_bad_hexes = pt.shape.fixed_bad;
+    r.trial_inverted = pt.inverted_without;
+    r.trial_min_scaled_jacobian = pt.min_without;
+    for (int k = 0; k < 4; ++k) {
+      r.trial_inverted_pillowed[k] = pt.inverted_with[k];
+      r.trial_min_scaled_jacobian_pillowed[k] = pt.min_with[k];
+    }
+    r.trial_seconds = pt.seconds;
     memcpy(report, &r, size);
   }
   return finish(ctx, Status::ok);

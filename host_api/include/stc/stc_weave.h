@@ -25,6 +25,20 @@ typedef enum stc_resolve_strategy {
                                           is not a hex mesh) */
 } stc_resolve_strategy;
 
+/* A pillow layer under the boundary, made after the wedges are resolved: every boundary node
+ * gets an inner copy and every boundary quad its own hex, so that no hex keeps two faces on a
+ * surface that meets itself nearly flat there. The boundary quads and their nodes stay exactly
+ * as they were; the inner copies go inward along the vertex normal by 0.3 of the node's mean
+ * boundary edge length, and stc_smooth places them with the other interior nodes. */
+typedef enum stc_boundary_pillow {
+  STC_PILLOW_WHEN_NEEDED = 0, /* default: pillow when a hex has a corner fixed by the surface
+                                 (its four nodes on the boundary) with a scaled Jacobian below
+                                 0.2, or when smoothing a copy of the mesh leaves inverted hexes;
+                                 a box (right-angled corners, nothing inverted) is untouched */
+  STC_PILLOW_OFF = 1,         /* never */
+  STC_PILLOW_ALWAYS = 2       /* every mesh */
+} stc_boundary_pillow;
+
 typedef struct stc_weave_options {
   size_t struct_size;      /* sizeof(stc_weave_options) */
   stc_progress_fn progress; /* may be NULL */
@@ -40,6 +54,9 @@ typedef struct stc_weave_options {
   int preserve_surface;    /* 1: the boundary must equal the input quads exactly; when resolving
                               the wedges would change it, stc_weave fails (STC_ERROR_UNSUPPORTED)
                               naming the wedges, and the context keeps its surface */
+  /* Added after 0.2; a caller whose struct_size ends before them gets the defaults. */
+  int boundary_pillow;     /* an stc_boundary_pillow (0: when needed) */
+  int pillow_layers;       /* layers of the pillow, each under the last; 0 means 1 */
 } stc_weave_options;
 
 typedef struct stc_weave_report {
@@ -67,6 +84,19 @@ typedef struct stc_weave_report {
                                      merged into another) */
   size_t surface_quads_added;     /* boundary quads that are not input quads */
   int surface_changed;      /* 1 when the boundary differs from the input quads */
+  /* Added after 0.2 (the boundary pillow); a caller whose struct_size ends before them gets
+   * none. */
+  size_t hexes_before_pillow; /* hexes after wedge resolution, before the pillow (= hexes when
+                                 no pillow was made) */
+  size_t pillow_layers;       /* pillow layers made (0: none) */
+  size_t boundary_bad_hexes;  /* hexes with a corner fixed by the surface below 0.2 (before the
+                                 pillow) */
+  /* STC_PILLOW_WHEN_NEEDED's trials, when it ran them (zero otherwise): a copy of the mesh
+   * smoothed as stc_smooth does without the pillow, and with [k] = k + 1 layers (zero for a
+   * layer not tried or failing the mesh check), and their time */
+  size_t trial_inverted, trial_inverted_pillowed[4];
+  double trial_min_scaled_jacobian, trial_min_scaled_jacobian_pillowed[4];
+  double trial_seconds;
 } stc_weave_report;
 
 /* Weaves the current mesh's quads (loaded by stc_load_surface or stc_read_mesh) into a complete
