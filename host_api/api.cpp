@@ -1209,7 +1209,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   if (st == Status::ok) pt.pillow.hexes_before = pt.pillow.hexes_after = stc::count_live_hexes(*woven);
   if (st == Status::ok && o.boundary_pillow != STC_PILLOW_OFF) {
     stc::geom::BoundaryPillowOptions po;
-    po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 1u;
+    po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 2u;
     st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
                          o.boundary_pillow == STC_PILLOW_ALWAYS, *m, pt, ctx->alloc, ctx->diag);
     if (st == Status::ok) wr.hexes = pt.pillow.hexes_after;

@@ -133,8 +133,8 @@ TEST_CASE("boundary pillow: the default leaves a woven box an exact grid") {
   CHECK(mc.max_scaled_jacobian == 1.0);
   // Always: pillowed, valid, the same boundary.
   const stc_weave_report a = weave(ctx, box.c_str(), STC_PILLOW_ALWAYS);
-  CHECK(a.pillow_layers == 1);
-  CHECK(a.hexes == 27 + 54);
+  CHECK(a.pillow_layers == 2);  // pillow_layers 0: two
+  CHECK(a.hexes == 27 + 2 * 54);
   smooth(ctx);
   const stc_mesh_check ma = check_file(ctx, std::string(STC_BINARY_DIR) + "/pillow_box2.exo", box);
   CHECK(ma.valid == 1);
@@ -174,14 +174,16 @@ TEST_CASE("boundary pillow: a plantri mesh with inverted hexes gets fewer, same 
   for (int mode : {STC_PILLOW_WHEN_NEEDED, STC_PILLOW_ALWAYS}) {
     CAPTURE(mode);
     const stc_weave_report on = weave(ctx, f, mode);
-    CHECK(on.pillow_layers == 1);
+    // When needed: one layer leaves no inverted hex, so no second is tried. Always: two.
+    const size_t layers = mode == STC_PILLOW_ALWAYS ? 2 : 1;
+    CHECK(on.pillow_layers == layers);
     CHECK(on.hexes_before_pillow == off.hexes);
     // Before smoothing, the pillowed mesh is bounded by exactly the unpillowed boundary.
     const stc_mesh_check b = check_file(ctx, dir + "/pillow_plantri_raw.exo", surf);
     CHECK_MESSAGE(b.valid == 1, b.message);
     CHECK(b.input_quads_missing == 0);
     CHECK(b.extra_boundary_quads == 0);
-    CHECK(on.hexes == off.hexes + b.boundary_quads);  // one pillow hex per boundary quad
+    CHECK(on.hexes == off.hexes + layers * b.boundary_quads);  // a hex per boundary quad and layer
     const stc_smooth_report s_on = smooth(ctx);
     CHECK(s_on.inverted_after < s_off.inverted_after);
     const std::string surf_on = dir + "/pillow_plantri_surface_on.obj";

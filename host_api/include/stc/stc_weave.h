@@ -27,16 +27,21 @@ typedef enum stc_resolve_strategy {
 
 /* A pillow layer under the boundary, made after the wedges are resolved: every boundary node
  * gets an inner copy and every boundary quad its own hex, so that no hex keeps two faces on a
- * surface that meets itself nearly flat there. The boundary quads and their nodes stay exactly
- * as they were; the inner copies go inward along the vertex normal by 0.3 of the node's mean
- * boundary edge length, and stc_smooth places them with the other interior nodes. */
+ * surface that meets itself nearly flat there (most plantri meshes have 2 to 20 hexes). The
+ * boundary quads and their nodes stay exactly as they were; the inner copies go inward along
+ * the vertex normal by 0.3 of the node's mean boundary edge length (a further layer by half the
+ * last one's depth), and stc_smooth places them with the other interior nodes. */
 typedef enum stc_boundary_pillow {
-  STC_PILLOW_WHEN_NEEDED = 0, /* default: pillow when a hex has a corner fixed by the surface
-                                 (its four nodes on the boundary) with a scaled Jacobian below
-                                 0.2, or when smoothing a copy of the mesh leaves inverted hexes;
-                                 a box (right-angled corners, nothing inverted) is untouched */
+  STC_PILLOW_WHEN_NEEDED = 0, /* default: only when a hex has a corner fixed by the surface (its
+                                 four nodes on the boundary) with a scaled Jacobian below 0.2, or
+                                 the placement has an inverted hex: then copies of the mesh
+                                 without the pillow and with 1, 2, ... pillow_layers layers (a
+                                 further one while the last left inverted hexes) are smoothed as
+                                 stc_smooth does, and the best that passes the mesh check is kept
+                                 (fewest inverted hexes, then the highest min scaled Jacobian; no
+                                 pillow unless one is strictly better). A box is untouched */
   STC_PILLOW_OFF = 1,         /* never */
-  STC_PILLOW_ALWAYS = 2       /* every mesh */
+  STC_PILLOW_ALWAYS = 2       /* every mesh, pillow_layers layers, without trials */
 } stc_boundary_pillow;
 
 typedef struct stc_weave_options {
@@ -56,7 +61,9 @@ typedef struct stc_weave_options {
                               naming the wedges, and the context keeps its surface */
   /* Added after 0.2; a caller whose struct_size ends before them gets the defaults. */
   int boundary_pillow;     /* an stc_boundary_pillow (0: when needed) */
-  int pillow_layers;       /* layers of the pillow, each under the last; 0 means 1 */
+  int pillow_layers;       /* layers of the pillow, each under the last (1..4; 0 means 2): the
+                              most that STC_PILLOW_WHEN_NEEDED tries, those STC_PILLOW_ALWAYS
+                              makes */
 } stc_weave_options;
 
 typedef struct stc_weave_report {
