@@ -1,5 +1,5 @@
-// The boundary pillow of a finished STC (pillow_hexes on the whole volume, or on the hexes with
-// two or more boundary faces) with its inner nodes placed along the vertex normals.
+// The boundary pillow of a finished STC (pillow_hexes on the whole volume) with its inner nodes
+// placed along the vertex normals, and the corners the surface fixes.
 #include "stc/geom/pillow.h"
 
 #include <cmath>
@@ -111,7 +111,6 @@ Status pillow_boundary(Stc& s, const BoundaryPillowOptions& o, const WedgeOption
     Vec<HexId> set(s.alloc());
     for (HexId h : s.hex_nodes.ids()) {
       if (!alive(s, h)) continue;
-      if (o.shell_only && boundary_faces(s, h) < 2) continue;
       if (!set.push_back(h)) return d.fail(Status::out_of_memory, "out of memory");
     }
     if (set.empty()) break;

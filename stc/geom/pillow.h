@@ -1,6 +1,9 @@
 // A pillow layer under the boundary of a finished STC (every boundary node gets an inner copy,
 // every boundary quad its own hex), its inner nodes placed along the vertex normals, and the
-// shape figures that decide whether a mesh needs one.
+// shape figures that decide whether a mesh needs one. Measured on the plantri surfaces (stc
+// weave, host_api/api.cpp chooses): a pillow of only the hexes with two or more boundary faces
+// is the whole volume on the small meshes and nothing on the large ones (none has such a hex);
+// a third layer changed nothing (39 inverted hexes over the 18 meshes that keep any, as with two).
 #pragma once
 #include <cstdint>
 
@@ -33,9 +36,6 @@ struct BoundaryPillowOptions {
   // the outermost layer is the thinnest. 0 keeps pillow_hexes' placement (half way toward the
   // mean centre of the hexes at the node).
   double depth = 0.3;
-  // Only the hexes with two or more boundary faces (and none when there are none): their
-  // boundary faces on the surface and toward the other hexes get the pillow hexes.
-  bool shell_only = false;
 };
 
 struct BoundaryPillowReport {
