@@ -1060,10 +1060,10 @@ Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, s
 
 // STC_PILLOW_WHEN_NEEDED: nothing happens unless a hex has a bad corner fixed by the surface or
 // the placement has an inverted hex (smoothing never makes a mesh worse, so a placement without
-// one keeps none: a box is untouched). Then a copy of the mesh is smoothed as stc_smooth would;
-// when it keeps inverted hexes or bad fixed corners, the STC is pillowed, one layer at a time up
-// to po.layers (a further layer only while the last one left inverted hexes), and each is
-// smoothed the same way. The state kept is the best of these that passes the mesh check against
+// one keeps none: a box is untouched). Then a copy of the mesh is smoothed as stc_smooth would,
+// and the STC is pillowed, one layer at a time up to po.layers (a further layer only while the
+// last one left inverted hexes), each smoothed the same way (the trials cost about three
+// smoothings of the meshes they run on: 15.9 s over the 42 plantri meshes, their smoothing 5 s). The state kept is the best of these that passes the mesh check against
 // its boundary: fewest inverted hexes, then the highest min scaled Jacobian; the unpillowed mesh
 // when no pillow is strictly better. always: po.layers layers without trials. m is scratch (the
 // caller rebuilds it from s).
