@@ -1062,8 +1062,8 @@ Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, s
 // the placement has an inverted hex (smoothing never makes a mesh worse, so a placement without
 // one keeps none: a box is untouched). Then a copy of the mesh is smoothed as stc_smooth would,
 // and the STC is pillowed, one layer at a time up to po.layers (a further layer only while the
-// last one left inverted hexes), each smoothed the same way (the trials cost about three
-// smoothings of the meshes they run on: 15.9 s over the 42 plantri meshes, their smoothing 5 s). The state kept is the best of these that passes the mesh check against
+// last one left inverted hexes), each smoothed the same way (plantri survey: trials on 64 of
+// the 72 meshes, 15.9 s in all, about three times the final smoothing of those meshes, 5.0 s). The state kept is the best of these that passes the mesh check against
 // its boundary: fewest inverted hexes, then the highest min scaled Jacobian; the unpillowed mesh
 // when no pillow is strictly better. always: po.layers layers without trials. m is scratch (the
 // caller rebuilds it from s).
