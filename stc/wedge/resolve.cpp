@@ -666,6 +666,23 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   // One wedge at a time first (its results are kept as they were before the knot search).
   Status st = resolve_in_turn(s, o, wo, r, d);
   bool surface_refused = false;  // resolved, but changing a surface that must be preserved
+  // Surface-preserving mode: the changed sites of that resolution undone in pairs
+  // (restore.cpp); when no restoring path is found s stays as the pass left it.
+  char restore_note[200] = "";
+  if (st == Status::ok && o.preserve_surface) {
+    RestoreOptions ro;
+    RestoreReport rr;
+    Diag why;
+    const Status rs = restore_input_surface(s, original.quad_nodes(), cx.input_nodes,
+                                            original.node_xyz(), wo, ro, rr, why);
+    if (rs == Status::out_of_memory) {
+      STC_TRY(restore_original());
+      return d.fail(rs, "%s", why.message());
+    }
+    if (rs != Status::ok)
+      snprintf(restore_note, sizeof restore_note, "; restoring the input surface: %s",
+               why.message());
+  }
   if (st == Status::ok) {
     st = finish_resolution(s, cx, r, d);
     if (st == Status::ok) return Status::ok;
@@ -712,8 +729,8 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     return d.fail(Status::unsupported,
                   "the surface must be preserved, but resolving the %zu wedges changes it (%u "
                   "input quads removed, %u added; no surface-preserving resolution was found, %u "
-                  "knot search trials):%s",
-                  orig.size(), removed, added, r.search_trials, names);
+                  "knot search trials%s):%s",
+                  orig.size(), removed, added, r.search_trials, restore_note, names);
   }
   d.fail(first.code(), "%s", first.message());
   if (r.searched)

@@ -574,4 +574,46 @@ Status compact_stc(Stc& s, Diag& d);
 // copied (they are the mesh's boundary).
 Status stc_to_mesh(const Stc& s, const Mesh* blocks_from, Mesh& out, Diag& d);
 
+// ---- Restoring the input surface (restore.cpp) --------------------------------------------------
+//
+// After a resolution that changed the boundary (ResolutionReport::changes), pairs of surface
+// changes are undone by moves whose wedge runs from one changed site to another: an input quad
+// a,b,c,d collapsed into node v (a and c merged) comes back by open_edges(b, v, d) (the new node
+// takes the unused id of c), an added quad goes by collapse_face; the wedge that starts there is
+// driven (or, from a collapse, collapsed) by a bounded depth-first search until it reaches the
+// surface where the change it makes undoes another site. A pair is kept when the number of
+// changed quads drops. When the plain mesh has no such path, the search runs again from a pillow
+// of the whole volume under its surface.
+
+struct RestoreOptions {
+  uint32_t max_trials = 4000;    // steps tried in all, over every attempt (each validated)
+  uint32_t max_path = 8;         // steps of one wedge after the step that made it
+  uint32_t drives_per_step = 4;  // drive candidates tried at each step, nearest target first
+  // The search is best first over the wedge-free states the moves reach (fewest changed quads
+  // first); each start-and-path move is tried from each state expanded.
+  bool pillow_fallback = true;   // search again from a pillow of the whole volume
+  // While one wedge is out, another start may be made on its path (two wedges then meet, or
+  // collapse as a pair or knot).
+  bool second_start = false;
+};
+
+struct RestoreReport {
+  uint32_t changes_start = 0;    // changed quads (removed + added) at the start
+  uint32_t changes_left = 0;     // the fewest reached (0 on success)
+  uint32_t moves = 0;            // moves (a start and its wedge path) on the way to that state
+  uint32_t trials = 0;           // steps tried
+  uint32_t longest_path = 0;     // most steps of a restoring wedge path
+  uint32_t relabels = 0;         // new nodes given the unused id of an input node
+  bool pillowed = false;         // the kept attempt started from a pillow of the volume
+};
+
+// Restores the input surface of a wedge-free STC s whose boundary differs from `input_quads`
+// (node ids below input_nodes are the input's; input_xyz their coordinates). On success the
+// boundary quads equal the input quads as node sets, the input surface nodes are at their input
+// coordinates, no wedge is left (degree-2 2-cells may be: the caller removes them). On failure
+// (unsupported, naming what is left) s is as it was. Bounded by o.max_trials.
+Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, uint32_t input_nodes,
+                             const IdVec<NodeId, Vec3>& input_xyz, const WedgeOptions& wo,
+                             const RestoreOptions& o, RestoreReport& r, Diag& d);
+
 }  // namespace stc
