@@ -645,11 +645,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
   // when the boundary is the input again.
   WedgeOptions w2 = wo;
   w2.allow_surface_doublets = true;
-  RestoreOptions oo = o;  // EXPERIMENT knobs (removed before commit)
-  if (getenv("STC_RESTORE_SECOND")) oo.second_start = true;
-  if (getenv("STC_RESTORE_TRIALS")) oo.max_trials = uint32_t(atoi(getenv("STC_RESTORE_TRIALS")));
-  if (getenv("STC_RESTORE_PATH")) oo.max_path = uint32_t(atoi(getenv("STC_RESTORE_PATH")));
-  Restorer rs(s, input_quads, input_nodes, input_xyz, w2, oo, r);
+  Restorer rs(s, input_quads, input_nodes, input_xyz, w2, o, r);
   STC_TRY(rs.init(d));
   r.changes_start = r.changes_left = rs.changes();
   if (r.changes_start == 0) return Status::ok;
@@ -657,7 +653,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
   StcSnapshot original(s.alloc());
   STC_TRY(original.save(s, d));
   // The plain mesh first with half the trials, then (the rest) from a pillow of the volume.
-  const uint32_t first = oo.pillow_fallback ? oo.max_trials / 2 : oo.max_trials;
+  const uint32_t first = o.pillow_fallback ? o.max_trials / 2 : o.max_trials;
   bool done = false;
   Status st = rs.attempt(first, &done, d);
   if (trace())
@@ -665,7 +661,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
             r.changes_start, rs.best(), rs.pairs(), r.trials);
   r.changes_left = rs.best();
   r.moves = rs.pairs();
-  if (st == Status::ok && !done && oo.pillow_fallback) {
+  if (st == Status::ok && !done && o.pillow_fallback) {
     STC_TRY(original.restore(s, d));
     Vec<HexId> all(s.alloc());
     for (HexId h : s.hex_nodes.ids())
@@ -678,7 +674,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
     if (sp == Status::out_of_memory) return d.fail(sp, "%s", why.message());
     if (sp == Status::ok) {
       const uint32_t used = r.trials;
-      st = rs.attempt(oo.max_trials > used ? oo.max_trials - used : 0, &done, d);
+      st = rs.attempt(o.max_trials > used ? o.max_trials - used : 0, &done, d);
       if (trace())
         fprintf(stderr, "restore: pillowed volume: best %u left (%u moves), %u trials in all\n",
                 rs.best(), rs.pairs(), r.trials);

@@ -586,7 +586,7 @@ Status stc_to_mesh(const Stc& s, const Mesh* blocks_from, Mesh& out, Diag& d);
 // of the whole volume under its surface.
 
 struct RestoreOptions {
-  uint32_t max_trials = 4000;    // steps tried in all, over every attempt (each validated)
+  uint32_t max_trials = 1000;    // steps tried in all, over every attempt (each validated)
   uint32_t max_path = 8;         // steps of one wedge after the step that made it
   uint32_t drives_per_step = 4;  // drive candidates tried at each step, nearest target first
   // The search is best first over the wedge-free states the moves reach (fewest changed quads
