@@ -117,8 +117,9 @@ class Restorer {
     }
     return Status::ok;
   }
-  uint32_t trials_left() const { return trials_left_; }
-  uint32_t pairs() const { return best_moves_; }
+  // The fewest changed quads reached, and the moves that reached them.
+  uint32_t best() const { return best_; }
+  uint32_t moves() const { return best_moves_; }
   // The trace's listing of the changed quads of s (nodes 1-based; * after a node that is no
   // input surface node, ? after an input node no hex or quad uses).
   void print_changes() {
@@ -138,7 +139,6 @@ class Restorer {
       if (!is_input(s_.quad_nodes[q])) pr(s_.quad_nodes[q]);
     fprintf(stderr, "  (%u hexes)\n", count_live_hexes(s_));
   }
-  uint32_t best() const { return best_; }
   ~Restorer() {
     for (uint32_t k = 0; k < built_; ++k) slot(k).~StcSnapshot();
   }
@@ -658,9 +658,9 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
   Status st = rs.attempt(first, &done, d);
   if (trace())
     fprintf(stderr, "restore: %u changed quads; plain mesh: best %u left (%u moves), %u trials\n",
-            r.changes_start, rs.best(), rs.pairs(), r.trials);
+            r.changes_start, rs.best(), rs.moves(), r.trials);
   r.changes_left = rs.best();
-  r.moves = rs.pairs();
+  r.moves = rs.moves();
   if (st == Status::ok && !done && o.pillow_fallback) {
     STC_TRY(original.restore(s, d));
     Vec<HexId> all(s.alloc());
@@ -677,10 +677,10 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
       st = rs.attempt(o.max_trials > used ? o.max_trials - used : 0, &done, d);
       if (trace())
         fprintf(stderr, "restore: pillowed volume: best %u left (%u moves), %u trials in all\n",
-                rs.best(), rs.pairs(), r.trials);
+                rs.best(), rs.moves(), r.trials);
       if (done || rs.best() < r.changes_left) {
         r.changes_left = rs.best();
-        r.moves = rs.pairs();
+        r.moves = rs.moves();
         r.pillowed = true;
       }
     }

@@ -426,8 +426,9 @@ struct ResolveOptions {
   bool retry_with_doublets = true;
   // The input surface must stay as it is: when resolving the wedges changes it (a wedge that
   // reaches the surface collapses or opens a surface quad), the STC is restored and the call
-  // fails with `unsupported`, naming the wedges. Only wedges that meet each other inside (the
-  // collapse of one running into the blade of the other) resolve without a surface change.
+  // fails with `unsupported`, naming the wedges. Wedges that meet each other inside (the
+  // collapse of one running into the blade of the other) resolve without a surface change; a
+  // resolution that changed it is handed to restore_input_surface (below) first.
   bool preserve_surface = false;
   // When the boundary changed: its input nodes go back to their input coordinates exactly and
   // its new nodes onto the input surface (geom::place_on_input_surface), before compaction.
