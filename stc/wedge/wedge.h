@@ -582,9 +582,15 @@ Status stc_to_mesh(const Stc& s, const Mesh* blocks_from, Mesh& out, Diag& d);
 // a,b,c,d collapsed into node v (a and c merged) comes back by open_edges(b, v, d) (the new node
 // takes the unused id of c), an added quad goes by collapse_face; the wedge that starts there is
 // driven (or, from a collapse, collapsed) by a bounded depth-first search until it reaches the
-// surface where the change it makes undoes another site. A pair is kept when the number of
-// changed quads drops. When the plain mesh has no such path, the search runs again from a pillow
-// of the whole volume under its surface.
+// surface where the change it makes undoes another site; the search is best first over the
+// wedge-free states these moves reach. When the plain mesh has no such path, the search runs
+// again from a pillow of the whole volume under its surface.
+// Measured (plantri survey, `stc weave --preserve-surface`): 9 of 74 surfaces are bounded by
+// their input quads, one of them (c3_F14_00010, 71 hexes) by this restore; on the meshes of
+// 2-5 hexes every wedge reaches the surface in one step, and the moves trade one changed pair
+// for another (best 4-8 changed quads left). 4000 trials instead of 1000, paths of 12 steps
+// with 8 drives a step, or a second start on a path (two wedges meeting) restored none more
+// of 5-8 sampled surfaces.
 
 struct RestoreOptions {
   uint32_t max_trials = 1000;    // steps tried in all, over every attempt (each validated)
