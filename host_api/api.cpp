@@ -74,7 +74,22 @@ struct stc_context {
   // The input surface of the current mesh when stc_weave changed its boundary (wedges resolved
   // at the surface), for stc_smooth to slide the new boundary nodes on; null otherwise.
   stc::Mesh* input_surface = nullptr;
+  // The pillow trial's smoothing of the mesh stc_weave made (see SmoothMemo), or null.
+  struct SmoothMemo* smooth_memo = nullptr;
   char check_message[512] = {};  // stc_mesh_check.message of the last check
+};
+
+// A smoothing stc_weave's pillow trial already did with stc_smooth's defaults: the input (its
+// node positions and hexes) and the result. stc_smooth with default options on a mesh whose
+// positions and hexes equal `before` bit for bit takes `after` instead of smoothing again
+// (smooth_mesh is deterministic and reads nothing else but the input surface, which stc_weave
+// keeps with the mesh), so the result is the same and the work is done once.
+struct SmoothMemo {
+  explicit SmoothMemo(stc::Alloc& a) : before(a), after(a) {}
+  stc::Mesh before;
+  stc::IdVec<stc::NodeId, stc::Vec3> after;
+  stc::geom::SmoothOptions options;  // slide_surface unset: the input surface of the mesh
+  stc::geom::SmoothReport report;
 };
 
 namespace {
@@ -120,9 +135,23 @@ void adopt(stc_context* ctx, stc::Mesh* m, stc::Stc* s) {
   destroy(ctx->alloc, ctx->dual);
   destroy(ctx->alloc, ctx->mesh);
   destroy(ctx->alloc, ctx->input_surface);
+  destroy(ctx->alloc, ctx->smooth_memo);
   ctx->input_surface = nullptr;
+  ctx->smooth_memo = nullptr;
   ctx->mesh = m;
   ctx->dual = s;
+}
+
+// True when m's positions and hexes are memo's input exactly.
+bool memo_matches(const SmoothMemo* memo, const stc::Mesh& m) {
+  if (!memo) return false;
+  const auto& a = memo->before.xyz.raw();
+  const auto& b = m.xyz.raw();
+  const auto& ha = memo->before.hexes.raw();
+  const auto& hb = m.hexes.raw();
+  return a.size() == b.size() && ha.size() == hb.size() &&
+         (a.size() == 0 || memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0) &&
+         (ha.size() == 0 || memcmp(ha.data(), hb.data(), ha.size() * sizeof ha[0]) == 0);
 }
 
 // Builds the STC of a freshly read or loaded mesh (if it has hexes) and adopts both.
@@ -784,7 +813,17 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   if (!m) return fail(ctx, Status::out_of_memory, "out of memory");
   stc::geom::SmoothReport r;
   Status st = m->copy_from(*ctx->mesh, ctx->diag);
-  if (st == Status::ok) st = smooth_on_surface(*m, ctx->input_surface, so, r, ctx->alloc, ctx->diag);
+  const SmoothMemo* memo = ctx->smooth_memo;
+  if (st == Status::ok && memo && memo->options.laplacian_iterations == so.laplacian_iterations &&
+      memo->options.max_iterations == so.max_iterations && memo->options.tolerance == so.tolerance &&
+      memo_matches(memo, *m)) {
+    const double t0 = now_seconds();
+    if (!m->xyz.copy_from(memo->after)) st = ctx->diag.fail(Status::out_of_memory, "out of memory");
+    r = memo->report;
+    r.seconds = now_seconds() - t0;  // the work done in this call
+  } else if (st == Status::ok) {
+    st = smooth_on_surface(*m, ctx->input_surface, so, r, ctx->alloc, ctx->diag);
+  }
   if (st != Status::ok) {
     destroy(ctx->alloc, m);
     return finish(ctx, st);
@@ -794,6 +833,8 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
     for (stc::NodeId n : m->xyz.ids()) ctx->dual->node_xyz[n] = m->xyz[n];
   }
   destroy(ctx->alloc, ctx->mesh);
+  destroy(ctx->alloc, ctx->smooth_memo);  // of the mesh before
+  ctx->smooth_memo = nullptr;
   ctx->mesh = m;
   if (report) {
     const size_t size = report->struct_size;
@@ -1069,7 +1110,7 @@ Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, s
 // caller rebuilds it from s).
 Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::BoundaryPillowOptions& po,
                        const stc::WedgeOptions& wo, bool always, stc::Mesh& m, PillowTrial& t,
-                       stc::Alloc& a, stc::Diag& d) {
+                       SmoothMemo*& memo, stc::Alloc& a, stc::Diag& d) {
   STC_TRY(stc::geom::boundary_shape(s, 0.2, t.shape, d));
   if (always) return stc::geom::pillow_boundary(s, po, wo, t.pillow, d);
   STC_TRY(mesh_from_stc(s, m, d));
@@ -1080,7 +1121,32 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   stc::geom::SmoothOptions so;
   so.laplacian_iterations = 20;  // stc_smooth's defaults
   stc::geom::SmoothReport r;
-  STC_TRY(smooth_on_surface(m, input, so, r, a, d));
+  // The smoothing of the state kept is stc_smooth's result (SmoothMemo): memo holds the best
+  // trial's, cur the one being made. Running out of memory for them only loses the reuse.
+  SmoothMemo* cur = make<SmoothMemo>(a);
+  const auto smooth_trial = [&]() {
+    const bool keep = cur && cur->before.xyz.copy_from(m.xyz) && cur->before.hexes.copy_from(m.hexes);
+    const Status s2 = smooth_on_surface(m, input, so, r, a, d);
+    if (s2 == Status::ok && keep && cur->after.copy_from(m.xyz)) {
+      cur->options = so;
+      cur->report = r;
+    } else if (cur) {
+      cur->before.xyz.clear();  // matches no mesh with nodes
+      cur->before.hexes.clear();
+    }
+    return s2;
+  };
+  const auto take_trial = [&]() {
+    SmoothMemo* x = memo;
+    memo = cur;
+    cur = x ? x : make<SmoothMemo>(a);
+  };
+  Status st0 = smooth_trial();
+  if (st0 != Status::ok) {
+    destroy(a, cur);
+    return st0;
+  }
+  take_trial();
   t.inverted_without = r.inverted_after;
   t.min_without = r.min_sj_after;
   size_t best_inv = r.inverted_after;
@@ -1102,7 +1168,7 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
     made = layer;
     stc::geom::MeshCheckReport mc;
     st = mesh_from_stc(s, m, d);
-    if (st == Status::ok) st = smooth_on_surface(m, input, so, r, a, d);
+    if (st == Status::ok) st = smooth_trial();
     if (st == Status::ok) st = boundary_surface(s, m, *surface, d);
     if (st == Status::ok) st = stc::geom::check_hex_mesh(m, surface, mc, d);
     if (st != Status::ok || !mc.valid) break;
@@ -1113,9 +1179,11 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
       best_min = r.min_sj_after;
       best = layer;
       st = best_snap.save(s, d);
+      take_trial();
     }
   }
   destroy(a, surface);
+  destroy(a, cur);
   t.seconds = now_seconds() - t0;
   if (st == Status::out_of_memory) return st;
   d.clear();  // a pillow that failed its checks is not kept, and is no failure of the weave
@@ -1206,18 +1274,21 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   }
   // The boundary pillow (stc_weave.h says when), on the resolved STC before it becomes a mesh.
   PillowTrial pt;
+  SmoothMemo* memo = nullptr;  // the trial's smoothing of the state kept, for stc_smooth
   if (st == Status::ok) pt.pillow.hexes_before = pt.pillow.hexes_after = stc::count_live_hexes(*woven);
   if (st == Status::ok && o.boundary_pillow != STC_PILLOW_OFF) {
     stc::geom::BoundaryPillowOptions po;
     po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 2u;
     st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
-                         o.boundary_pillow == STC_PILLOW_ALWAYS, *m, pt, ctx->alloc, ctx->diag);
+                         o.boundary_pillow == STC_PILLOW_ALWAYS, *m, pt, memo, ctx->alloc,
+                         ctx->diag);
     if (st == Status::ok) wr.hexes = pt.pillow.hexes_after;
   }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);
   if (st != Status::ok) {
     destroy(ctx->alloc, woven);
     destroy(ctx->alloc, m);
+    destroy(ctx->alloc, memo);
     return finish(ctx, st);
   }
   // A changed boundary keeps the input surface: stc_smooth slides the new nodes on it.
@@ -1228,6 +1299,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   }
   adopt(ctx, m, woven);
   ctx->input_surface = input;
+  ctx->smooth_memo = memo;
   if (report) {
     const size_t size = report->struct_size < sizeof *report ? report->struct_size : sizeof *report;
     stc_weave_report r;
