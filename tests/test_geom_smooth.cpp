@@ -413,6 +413,48 @@ TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") 
   for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
 }
 
+TEST_CASE("restarts shake the nodes near the inverted hexes left and untangle again") {
+  // The tangled weave of c3_F12_00000 again (see above), boundary fixed: the restarts start
+  // from the best state of the rounds, so they can only keep or lower its inverted hexes; the
+  // shaking is pseudo-random but the same every run.
+  const std::string path = std::string(STC_SOURCE_DIR) + "/tests/data/woven_c3_F12_00000_tangled.exo";
+  Mesh start;
+  Diag d;
+  REQUIRE_MESSAGE(exo::read_exodus(path.c_str(), start, d) == Status::ok, d.message());
+  const Vec<uint8_t> fixed = boundary_fixed(start);
+  SmoothOptions none;
+  none.laplacian_iterations = 20;
+  none.untangle_restarts = 0;
+  Mesh m;
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  const SmoothReport r0 = smooth(m, fixed, none);
+  REQUIRE(r0.inverted_after > 0);  // something left for the restarts
+  CHECK(r0.restarts == 0);
+  SmoothOptions with = none;
+  with.untangle_restarts = 8;
+  REQUIRE(m.copy_from(start, d) == Status::ok);
+  const SmoothReport r = smooth(m, fixed, with);
+  MESSAGE("without restarts: " << figures(r0) << "; with 8: " << figures(r) << ", "
+          << r.restarts << " restarts, kept state " << int(r.kept));
+  CHECK(r.restarts >= 1);
+  CHECK(r.restarts <= 8);
+  CHECK(r.untangle_iterations > r0.untangle_iterations);
+  CHECK(r.inverted_after <= r0.inverted_after);
+  if (r.inverted_after == r0.inverted_after) CHECK(r.min_sj_after >= r0.min_sj_after);
+  MeshCheckReport cr;
+  REQUIRE(check_hex_mesh(m, nullptr, cr, d) == Status::ok);
+  CHECK(cr.valid);
+  CHECK(cr.quality.inverted == r.inverted_after);
+  CHECK(cr.quality.min == r.min_sj_after);
+  for (NodeId n : m.xyz.ids())
+    if (fixed[n.idx()]) CHECK(memcmp(&m.xyz[n], &start.xyz[n], sizeof(Vec3)) == 0);
+  Mesh again;
+  REQUIRE(again.copy_from(start, d) == Status::ok);
+  const SmoothReport r2 = smooth(again, fixed, with);
+  CHECK(r2.inverted_after == r.inverted_after);
+  for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
+}
+
 TEST_CASE("smoothing never returns a mesh worse than it was given") {
   // Strong perturbations, with and without the (unguarded) Laplacian: whatever the phases do,
   // the result has at most the input's inverted hexes and, with as many, no lower min.

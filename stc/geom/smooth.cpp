@@ -343,6 +343,46 @@ struct Smoother {
     }
   }
 
+  // Moves every free node that does not slide within `rings` hex rings of an inverted hex by a
+  // pseudo-random offset of up to `amplitude` times its mean edge length per coordinate
+  // (splitmix64 of the restart and the node index: the same offsets every run).
+  void shake(uint32_t restart, double amplitude, uint32_t rings) {
+    const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
+    Vec<uint8_t> near(m.xyz.raw().alloc());
+    if (!near.assign(nn, 0u)) return;  // no memory: no restart, not an error
+    for (HexId h : m.hexes.ids()) {
+      Vec3 p[8];
+      hex_points(m, h, p);
+      if (hex_scaled_jacobian(p) <= 0)
+        for (int c = 0; c < 8; ++c) near[m.hexes[h].n[c].idx()] = 1;
+    }
+    for (uint32_t ring = 0; ring < rings; ++ring) {
+      for (HexId h : m.hexes.ids()) {
+        bool any = false;
+        for (int c = 0; c < 8; ++c) any |= near[m.hexes[h].n[c].idx()] == 1;
+        if (any)
+          for (int c = 0; c < 8; ++c)
+            if (!near[m.hexes[h].n[c].idx()]) near[m.hexes[h].n[c].idx()] = 2;
+      }
+      for (uint32_t v = 0; v < nn; ++v) near[v] = near[v] ? 1 : 0;
+    }
+    for (uint32_t v = 0; v < nn; ++v) {
+      if (!near[v] || !free_node(v) || sliding(v)) continue;
+      const double L = edge_scale(v);
+      if (!(L > 0)) continue;
+      uint64_t st = (uint64_t(restart) << 32) ^ v;
+      double x[3];
+      for (int k = 0; k < 3; ++k) {
+        uint64_t z = (st += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        x[k] = amplitude * (2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0);
+      }
+      place(v, L, x);
+    }
+  }
+
   void place(uint32_t v, double L, const double x[3]) {
     Vec3& p = m.xyz[NodeId(v)];
     p = Vec3{p.x + L * x[0], p.y + L * x[1], p.z + L * x[2]};
@@ -736,6 +776,33 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
           return d.fail(Status::out_of_memory, "out of memory for node positions");
       }
     }
+  }
+  // Restarts (smooth.h): the nodes near the inverted hexes of the best state are shaken, then
+  // untangled and optimised again; any state better than the best is kept.
+  for (uint32_t rs = 0; rs < o.untangle_restarts && o.untangle_iterations && r.free_nodes &&
+                        best_inverted;
+       ++rs) {
+    if (!best_is_current) (void)m.xyz.copy_from(best);
+    ++r.restarts;
+    const Clock::time_point tu = Clock::now();
+    s.shake(rs, o.restart_amplitude, o.restart_rings);
+    QualityStats q;
+    mesh_quality(m, q);
+    if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+    double beta = o.untangle_beta;
+    for (uint32_t round = 0; round < o.restart_rounds && q.inverted; ++round, beta /= 5) {
+      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
+        ++r.untangle_iterations;
+        const double moved = s.untangle_sweep(beta, &r.untangle_moves, &r.slide_moves);
+        mesh_quality(m, q);
+        if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+        if (moved <= o.tolerance) break;
+      }
+    }
+    r.untangle_seconds += seconds_since(tu);
+    optimise();
+    mesh_quality(m, r.after);
+    if (!consider(4, r.after)) return d.fail(Status::out_of_memory, "out of memory for node positions");
   }
   // r.after measured the last state considered; the best is that one or an earlier one.
   if (!best_is_current) {

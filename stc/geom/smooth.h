@@ -69,6 +69,20 @@ struct SmoothOptions {
   // On 14 unsmoothed plantri meshes (boundary fixed) 1 round left 129 inverted hexes, 2 left
   // 93, 4 left 77, 6 left 72, 8 left 71.
   uint32_t untangle_rounds = 6;
+  // Restarts when inverted hexes are left after the rounds: from the best state so far, the
+  // free nodes (not the sliding ones) within restart_rings hex rings of an inverted hex move by
+  // a deterministic pseudo-random offset of up to restart_amplitude times their mean edge length
+  // per coordinate, then restart_rounds untangling rounds (from the shaken state, without going back to the
+  // best between rounds) and the optimiser run again. A tangle the sweeps settle into is often
+  // a local minimum of the untangling function the shaking gets out of. On the 55 trial
+  // smoothings of the 18 plantri meshes stc weave left inverted hexes in (the best trial of
+  // each: 41 inverted hexes, 1 mesh without), 4 restarts left 36 (3 meshes without), 8 left 33
+  // (3), for 13 s -> 42 s of smoothing in all; amplitude 0.6 or 2 rings did worse than 0.3 and
+  // 1 ring (37, 38 with 4 restarts), and 1 or 2 rounds per restart much worse (41, 40 with 8).
+  uint32_t untangle_restarts = 8;
+  double restart_amplitude = 0.3;
+  uint32_t restart_rings = 1;
+  uint32_t restart_rounds = 6;  // untangling rounds of a restart (beta, beta / 5, ...)
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
@@ -86,7 +100,8 @@ struct SmoothReport {
   uint32_t laplacian_iterations = 0;    // sweeps done
   size_t slide_nodes = 0;               // free nodes that slide on slide_surface
   size_t slide_moves = 0;               // accepted moves of sliding nodes, all phases
-  uint32_t untangle_iterations = 0;     // untangling sweeps done
+  uint32_t untangle_iterations = 0;     // untangling sweeps done (with the restarts')
+  uint32_t restarts = 0;                // restarts done
   size_t untangle_moves = 0;            // node moves of the untangling sweeps
   uint32_t iterations = 0;              // optimiser sweeps done (both runs)
   size_t moves = 0;                     // accepted optimiser node moves, all sweeps
