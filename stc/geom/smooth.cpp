@@ -688,13 +688,45 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
                   m.xyz.size());
   size_t best_inverted = r.before.inverted;
   double best_min = r.before.min;
+  double best_mean = r.before.mean;
   uint8_t best_kept = 0;
   bool best_is_current = true;
-  const auto consider = [&](uint8_t stage, const QualityStats& q) {
-    // Ties go to the later state (the optimiser improves more than the min).
-    if (q.inverted < best_inverted || (q.inverted == best_inverted && q.min >= best_min)) {
+  // A state whose nodes left the input's bounding box grown by its diagonal on every side is
+  // no candidate: the untangling function is scale-free per node, and sweep after sweep of
+  // moves of up to an edge length can blow a patch up until the scaled Jacobians overflow (to
+  // inf or NaN, which the counts of inverted hexes do not see).
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (NodeId v : m.xyz.ids()) {
+    const Vec3& p = m.xyz[v];
+    lo[0] = fmin(lo[0], p.x), lo[1] = fmin(lo[1], p.y), lo[2] = fmin(lo[2], p.z);
+    hi[0] = fmax(hi[0], p.x), hi[1] = fmax(hi[1], p.y), hi[2] = fmax(hi[2], p.z);
+  }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const auto contained = [&]() {
+    for (NodeId v : m.xyz.ids()) {
+      const Vec3& p = m.xyz[v];
+      if (!(p.x >= lo[0] - diag && p.x <= hi[0] + diag && p.y >= lo[1] - diag &&
+            p.y <= hi[1] + diag && p.z >= lo[2] - diag && p.z <= hi[2] + diag))
+        return false;
+    }
+    return true;
+  };
+  const auto consider = [&](uint8_t stage, const QualityStats& q, bool strict = false) {
+    if (!std::isfinite(q.mean) || !std::isfinite(q.min) || !contained()) {
+      best_is_current = false;
+      return true;
+    }
+    // Ties go to the later state (the optimiser improves more than the min), except in the
+    // restarts (strict): a shaken state that ties, e.g. on a min fixed by the boundary, must
+    // have a higher mean.
+    if (q.inverted < best_inverted ||
+        (q.inverted == best_inverted &&
+         (strict ? q.min > best_min || (q.min == best_min && q.mean > best_mean)
+                 : q.min >= best_min))) {
       best_inverted = q.inverted;
       best_min = q.min;
+      best_mean = q.mean;
       best_kept = stage;
       best_is_current = true;
       return best.copy_from(m.xyz);
@@ -788,21 +820,21 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     s.shake(rs, o.restart_amplitude, o.restart_rings);
     QualityStats q;
     mesh_quality(m, q);
-    if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+    if (!consider(2, q, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
     double beta = o.untangle_beta;
     for (uint32_t round = 0; round < o.restart_rounds && q.inverted; ++round, beta /= 5) {
       for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
         ++r.untangle_iterations;
         const double moved = s.untangle_sweep(beta, &r.untangle_moves, &r.slide_moves);
         mesh_quality(m, q);
-        if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+        if (!consider(2, q, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
         if (moved <= o.tolerance) break;
       }
     }
     r.untangle_seconds += seconds_since(tu);
     optimise();
     mesh_quality(m, r.after);
-    if (!consider(4, r.after)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+    if (!consider(4, r.after, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
   }
   // r.after measured the last state considered; the best is that one or an earlier one.
   if (!best_is_current) {

@@ -74,11 +74,18 @@ struct SmoothOptions {
   // a deterministic pseudo-random offset of up to restart_amplitude times their mean edge length
   // per coordinate, then restart_rounds untangling rounds (from the shaken state, without going back to the
   // best between rounds) and the optimiser run again. A tangle the sweeps settle into is often
-  // a local minimum of the untangling function the shaking gets out of. On the 55 trial
-  // smoothings of the 18 plantri meshes stc weave left inverted hexes in (the best trial of
-  // each: 41 inverted hexes, 1 mesh without), 4 restarts left 36 (3 meshes without), 8 left 33
-  // (3), for 13 s -> 42 s of smoothing in all; amplitude 0.6 or 2 rings did worse than 0.3 and
-  // 1 ring (37, 38 with 4 restarts), and 1 or 2 rounds per restart much worse (41, 40 with 8).
+  // a local minimum of the untangling function the shaking gets out of. A restart's states
+  // replace the best only when strictly better (fewer inverted, a higher min, or the same min
+  // and a higher mean). On the 55 trial smoothings of the 18 plantri meshes stc weave left
+  // inverted hexes in (the best trial of each, as the pillow trial picks it): no restarts 42
+  // inverted hexes, 1 mesh without; 8 restarts 38, 3 meshes without; 11 s -> 37 s of smoothing
+  // in all. Measured before the containment rule below (so partly on blown-up states): 4
+  // restarts 36, 8 restarts 33 of 41; amplitude 0.6 or 2 rings did worse than 0.3 and 1 ring
+  // (37, 38 with 4 restarts), 1 or 2 rounds per restart much worse (41, 40 with 8).
+  // Every phase: a state with a node outside the input's bounding box grown by its diagonal,
+  // or a non-finite scaled Jacobian, is never kept (the per-node untangling function is
+  // scale-free, and sweeps could blow a patch up until its scaled Jacobians overflowed; before
+  // this rule such states were kept as the best on 7 of those 55 smoothings).
   uint32_t untangle_restarts = 8;
   double restart_amplitude = 0.3;
   uint32_t restart_rings = 1;
