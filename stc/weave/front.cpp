@@ -465,8 +465,10 @@ bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exac
       if (over > 0) fx.overshoot = static_cast<int16_t>(fx.overshoot + over);
       else ++fx.irregular;
     }
-    if (exact && (fx.degree_error || fx.overshoot || (exact > 1 && fx.irregular))) return false;
   }
+  // Exactness tested once, after the edges: check_exact's caller reads fx only when the answer
+  // is true (nearly every call in a box weave), and a refusal in the loop says false as well.
+  if (exact && (fx.degree_error || fx.overshoot || (exact > 1 && fx.irregular))) return false;
   if (exact && !corners_and_covers()) return false;
   // A new face whose four edges all exist (old nodes, old edges) must not repeat a hex side
   // that is not on the front; a face with a new edge cannot exist yet.
