@@ -604,6 +604,10 @@ class Weaver {
     return static_cast<Weaver*>(user)->rate_closing(path, rank, stop);
   }
   Status rate_closing(const Vec<Op>& path, int* rank, bool* stop);
+  // The worst rank of a closing that is kept without looking further: wedges that resolve (2),
+  // or, when the surface must be preserved, wedges that resolve keeping it (1: rank 2 is then
+  // a resolution the final pass refuses).
+  int good_rank() const { return opt_.resolve && opt_.resolve->preserve_surface ? 1 : 2; }
   Status test_volume(const Vec<Op>* path, int* rank);
   Status extract_volume(const Front& f, const Stc& src);
   Status save_volume(uint32_t c, uint32_t h0);
@@ -828,22 +832,23 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   if (search_.timed_out && !*found) return time_limit();
   rep_.searches++;
   rep_.search_states += expanded;
-  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank == 3 && trials_left_ > 0 &&
-      !search_.timed_out) {
+  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank > good_rank() &&
+      trials_left_ > 0 && !search_.timed_out) {
     // Wedges that do not resolve: the search again with wedges priced higher, which reaches
     // other closings (more hexes, fewer or other wedges) first; its closing is taken only when
     // its wedges resolve. Only for the search from the surface of a small volume (not lazy):
     // on the stuck fronts of large volumes a second search costs more than a weave.
     STC_TRY(search_again(lim, kRetryWedgeCost, false));
   }
-  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank == 3 && !search_.timed_out) {
+  if (opt_.resolve && wedges && !lazy && *found && search_.best_rank > good_rank() &&
+      !search_.timed_out) {
     // Still none that resolves: the search from a layer on the front (kLayerTrials), at the
     // usual wedge price, with room for the layer's front, ending at the first closing whose
     // wedges resolve.
     if (trials_left_ < kLayerTrials) trials_left_ = kLayerTrials;
     if (trial_hexes_left_ < kLayerTrialHexes) trial_hexes_left_ = kLayerTrialHexes;
     lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
-    search_.judge.accept_rank = 2;
+    search_.judge.accept_rank = good_rank();
     search_.judge.more_states = lim.budget / 2;
     STC_TRY(search_again(lim, FrontSearch::Limits{}.wedge_cost, true));
   }
@@ -863,6 +868,7 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
 // closing replaces plan_ only when its wedges resolve.
 Status Weaver::search_again(FrontSearch::Limits lim, float wedge_cost, bool layered) {
   if (!first_plan_.copy_from(plan_)) return d_.fail(Status::out_of_memory, "out of memory");
+  const int first_rank = search_.best_rank;
   lim.wedge_cost = wedge_cost;
   lim.root_layer = layered;
   bool again = false;
@@ -874,9 +880,9 @@ Status Weaver::search_again(FrontSearch::Limits lim, float wedge_cost, bool laye
     fprintf(stderr, "search again (wedge cost %g%s): %s after %zu states (rank %d)\n",
             double(wedge_cost), layered ? ", from a layer" : "", again ? "found" : "not found",
             expanded, search_.best_rank);
-  if (!again || search_.best_rank >= 3) {
+  if (!again || search_.best_rank >= first_rank) {
     plan_.swap(first_plan_);
-    search_.best_rank = 3;
+    search_.best_rank = first_rank;
   }
   if (search_.timed_out && !again) return time_limit();
   return Status::ok;
@@ -899,7 +905,8 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
 
 // Rates the volume closed by front_ and out_ after `path` (null: front_ is closed already):
 // 0 without wedges, 1 when resolve_wedges succeeds leaving the surface as it is, 2 when it
-// succeeds changing it, 3 otherwise. A trial that fails is a rank; only running out of memory
+// succeeds changing it (with preserve_surface: when it fails only because the surface would
+// change), 3 otherwise. A trial that fails is a rank; only running out of memory
 // is an error.
 Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
   *rank = 3;
@@ -957,6 +964,7 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
   Status st = build_wedge_dual(trial_, d);
   if (st == Status::ok) st = check_wedge_state(trial_, d);
   ResolutionReport rr(alloc_);
+  const bool ro_preserve = opt_.resolve->preserve_surface;
   if (st == Status::ok) {
     ResolveOptions ro = *opt_.resolve;
     ro.wedge.on_step = nullptr;  // the host observes the real resolution, not the trials
@@ -974,6 +982,11 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
   if (st == Status::ok) {
     rep_.closings_resolved++;
     *rank = rr.changes.empty() ? 1 : 2;
+  } else if (ro_preserve && st == Status::unsupported && rr.quads_removed + rr.quads_added > 0) {
+    // The surface must be preserved and the wedges resolve, but only changing it: better than
+    // wedges that do not resolve at all (the final pass then fails naming the preserved
+    // surface, and the restore may succeed on a neighbouring closing).
+    *rank = 2;
   }
   if (!rated_.push_back(key) || !rated_.push_back(uint64_t(*rank)))
     return d_.fail(Status::out_of_memory, "out of memory testing a closing");
@@ -1142,21 +1155,25 @@ Status Weaver::weave_volume(uint32_t c) {
           STC_TRY(test_volume(nullptr, &rank));
         }
       }
-      if (!opt_.resolve || rank <= 2) break;  // better than a closing kept aside (rank 3)
+      if (!opt_.resolve || rank <= good_rank()) break;  // better than a closing kept aside
       if (kept < 0 && comp.count > opt_.resolve_ways_max_quads) break;
       // Wedges that do not resolve. A volume the search from the surface closed is closed by
       // the same search in every way (the ways differ in the greedy's choices only): the later
       // ways would repeat it.
       if (kept < 0 && (last || closed_by_start_)) break;
       if (kept >= 0 && last) {
-        STC_TRY(restore_volume(c, h0));  // the first among equals
-        rank = kept;
+        if (rank >= kept) {
+          STC_TRY(restore_volume(c, h0));  // the first among equals
+          rank = kept;
+        }
         break;
       }
-      if (kept < 0) {
+      if (kept < 0 || rank < kept) {
+        // In preserving mode a later way may do better than the one kept (rank 2, wedges that
+        // resolve changing the surface, over 3): it is kept instead.
         STC_TRY(save_volume(c, h0));
+        if (kept < 0) kept_states = rep_.search_states - states0;
         kept = rank;
-        kept_states = rep_.search_states - states0;
       }
       if (knobs().trace)
         fprintf(stderr, "volume %u, way %d closed with rank %d: trying the next way\n", c + 1, t,

@@ -49,6 +49,10 @@ struct WeaveOptions {
   // Preferred, in order: no wedge, wedges that resolve without changing the surface, wedges
   // that resolve, and otherwise the first closing found (what the weave gives without this).
   // Null: the first closing is kept. The pointee is read during the call only.
+  // With resolve->preserve_surface the trials resolve in preserving mode: "resolve without
+  // changing the surface" (kind 1) is then the only success; kind 2 is wedges whose resolution
+  // is refused only because it changes the surface (preferred over kind 3, wedges that do not
+  // resolve at all), and the search, the searches again and the later ways go on past it.
   const ResolveOptions* resolve = nullptr;
   // Closings tested per volume at most, and the hexes of all of a volume's tested closings at
   // most (a trial resolves a whole volume: on a few hundred hexes it costs about a tenth of a

@@ -304,6 +304,8 @@ struct Move {
 constexpr uint32_t kMaxMoves = 64;
 constexpr uint32_t kDrivesPerWedge = 4;
 constexpr uint32_t kMaxPillows = 2;
+// Restores of the input surface tried at the knot search's leaves (preserve_surface).
+constexpr uint32_t kMaxKnotRestores = 2;
 
 // On the heap: a level holds up to kMaxMoves moves of a few hundred bytes each.
 struct MoveList {
@@ -348,6 +350,12 @@ class KnotSearch {
  public:
   KnotSearch(Stc& s, const Context& cx, ResolutionReport& r, uint32_t trials)
       : s_(s), cx_(cx), r_(r), trials_left_(trials), seen_(s.alloc()) {}
+
+  // Whether a path resolved every wedge but changed a surface that must be preserved, and the
+  // first such path's counts of input quads removed and boundary quads added.
+  bool surface_refused() const { return refused_; }
+  uint32_t refused_removed() const { return refused_removed_; }
+  uint32_t refused_added() const { return refused_added_; }
 
   // Searches with step bounds 1, 2, ... up to max_depth while trials are left. *found: the
   // wedges are gone and finish_resolution succeeded (s is the finished mesh).
@@ -563,6 +571,30 @@ class KnotSearch {
       STC_TRY(leaf.save(s_, d));
       Diag why;
       Status st = finish_resolution(s_, cx_, r_, why);
+      // Surface-preserving mode: a path that resolves the wedges but changes the surface is
+      // handed to restore_input_surface (as the one-at-a-time pass is), on the first few such
+      // leaves only (a restore tries up to a thousand steps).
+      if (st == Status::unsupported && cx_.o->preserve_surface && !r_.changes.empty()) {
+        if (!refused_) {
+          refused_ = true;
+          refused_removed_ = r_.quads_removed;
+          refused_added_ = r_.quads_added;
+        }
+        if (restores_left_ > 0) {
+          --restores_left_;
+          STC_TRY(leaf.restore(s_, d));
+          RestoreOptions ro;
+          RestoreReport rr;
+          Diag rwhy;
+          const Status rs = restore_input_surface(s_, cx_.original->quad_nodes(), cx_.input_nodes,
+                                                  cx_.original->node_xyz(), *cx_.wo, ro, rr, rwhy);
+          if (rs == Status::out_of_memory) return d.fail(rs, "%s", rwhy.message());
+          if (rs == Status::ok) {
+            why.clear();
+            st = finish_resolution(s_, cx_, r_, why);
+          }
+        }
+      }
       // Degree-2 2-cells with no column segment to pillow (a surface face across every one):
       // a layer under the whole surface makes those faces interior, then the removal again.
       if (st == Status::unsupported && cx_.o->remove_degree2 && pillows_ < kMaxPillows &&
@@ -636,6 +668,9 @@ class KnotSearch {
   const Context& cx_;
   ResolutionReport& r_;
   uint32_t trials_left_;
+  uint32_t restores_left_ = kMaxKnotRestores;
+  bool refused_ = false;
+  uint32_t refused_removed_ = 0, refused_added_ = 0;
   uint32_t pillows_ = 0;  // on the current path
   Vec<uint64_t> seen_;  // (hash, steps left) pairs
 };
@@ -717,7 +752,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   Diag first;
   first.fail(st, "%s", d.message());
   const Wedge failed = r.failed;
-  const uint32_t removed = r.quads_removed, added = r.quads_added;
+  uint32_t removed = r.quads_removed, added = r.quads_added;
   STC_TRY(restore_original());
   if (o.search_trials > 0 && r.wedges > 0) {
     r.searched = true;
@@ -737,9 +772,20 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     }
     if (found) return Status::ok;
     STC_TRY(restore_original());
+    if (!surface_refused && ks.surface_refused()) {
+      // One at a time did not resolve the wedges, but a knot search path did, changing the
+      // surface: the failure is the preserved surface, not a stuck wedge.
+      surface_refused = true;
+      removed = ks.refused_removed();
+      added = ks.refused_added();
+    }
   }
   r.failed = failed;
   d.clear();
+  // On failure quads_removed and quads_added are nonzero only when the wedges resolved but the
+  // surface had to be preserved (the weave rates its closings by that).
+  r.quads_removed = r.quads_added = 0;
+  r.changes.clear();
   if (surface_refused) {
     r.quads_removed = removed;
     r.quads_added = added;
@@ -753,10 +799,13 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
                   "knot search trials%s):%s",
                   orig.size(), removed, added, r.search_trials, restore_note, names);
   }
-  d.fail(first.code(), "%s", first.message());
+  // A move refused inside (invalid_argument: a collapse that would glue a hex to itself, an
+  // edge that cannot be opened) is a way that is closed, not a bad argument of this call.
+  const Status code = first.code() == Status::invalid_argument ? Status::wedge_stuck : first.code();
+  d.fail(code, "%s", first.message());
   if (r.searched)
     d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);
-  return first.code();
+  return code;
 }
 
 }  // namespace stc
