@@ -604,6 +604,7 @@ class Weaver {
     return static_cast<Weaver*>(user)->rate_closing(path, rank, stop);
   }
   Status rate_closing(const Vec<Op>& path, int* rank, bool* stop);
+  Status check_closing(const Vec<Op>& path, int* rank);
   // The worst rank of a closing that is kept without looking further: wedges that resolve (2),
   // or, when the surface must be preserved, wedges that resolve keeping it (1: rank 2 is then
   // a resolution the final pass refuses).
@@ -894,13 +895,47 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
   bool wedges = !front_.wedges().empty();
   for (const Op& o : path)
     wedges = wedges || o.kind == OpKind::wedge_glue || o.kind == OpKind::collapse;
-  if (!wedges) return Status::ok;
+  // A closing without wedges is checked (strictly, as the weave's result is): the search from a
+  // layer met wedge-free closings with a face digon on c3_F14_00017 in preserving mode, which
+  // failed the whole weave with invalid_stc. Invalid, it rates 3.
+  if (!wedges) return check_closing(path, rank);
   if (trials_left_ == 0) {
     *rank = 3;
     *stop = true;
     return Status::ok;
   }
   return test_volume(&path, rank);
+}
+
+// Rank 0 when the wedge-free volume closed by front_ and out_ after `path` passes the strict
+// check, else 3. Only running out of memory is an error.
+Status Weaver::check_closing(const Vec<Op>& path, int* rank) {
+  *rank = 3;
+  Diag d;
+  if (!trial_raw_.hex_nodes.copy_from(out_.hex_nodes) ||
+      !trial_raw_.hex_flags.copy_from(out_.hex_flags) ||
+      !trial_raw_.hex_block.copy_from(out_.hex_block) || !trial_raw_.link.copy_from(out_.link) ||
+      !trial_raw_.quad_link.copy_from(out_.quad_link))
+    return d_.fail(Status::out_of_memory, "out of memory checking a closing");
+  if (trial_front_.copy_from(front_, d) != Status::ok)
+    return d_.fail(Status::out_of_memory, "out of memory checking a closing");
+  for (const Op& o : path) {
+    const Status st = trial_front_.apply(o, &trial_raw_, d);
+    if (st == Status::out_of_memory) return d_.fail(st, "out of memory checking a closing");
+    if (st != Status::ok) return Status::ok;
+  }
+  trial_front_.touched().clear();
+  if (trial_front_.num_front_quads() != 0 || !trial_front_.wedges().empty()) return Status::ok;
+  STC_TRY(extract_volume(trial_front_, trial_raw_));
+  Status st = build_wedge_dual(trial_, d);
+  if (st == Status::ok) st = check_stc(trial_, kCheckStrict, d);
+  if (st == Status::out_of_memory)
+    return d_.fail(st, "out of memory checking a closing: %s", d.message());
+  if (knobs().trace && st != Status::ok)
+    fprintf(stderr, "closing of volume %u without wedges is invalid: %s\n", cur_comp_ + 1,
+            d.message());
+  if (st == Status::ok) *rank = 0;
+  return Status::ok;
 }
 
 // Rates the volume closed by front_ and out_ after `path` (null: front_ is closed already):
