@@ -53,6 +53,8 @@ struct WeaveOptions {
   // changing the surface" (kind 1) is then the only success; kind 2 is wedges whose resolution
   // is refused only because it changes the surface (preferred over kind 3, wedges that do not
   // resolve at all), and the search, the searches again and the later ways go on past it.
+  // Measured (plantri, `stc weave --preserve-surface`): still 9 of 74 bounded by the input;
+  // the other 65 fail unsupported (before: 13 of the first 25 were wedge_stuck).
   const ResolveOptions* resolve = nullptr;
   // Closings tested per volume at most, and the hexes of all of a volume's tested closings at
   // most (a trial resolves a whole volume: on a few hundred hexes it costs about a tenth of a
