@@ -19,15 +19,7 @@ using namespace stc::wedgetest;
 
 namespace {
 
-struct Validator {
-  int steps = 0;
-  std::vector<std::string> errors;
-  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
-    Validator* v = static_cast<Validator*>(u);
-    validate_step(s, st, v->errors);
-    ++v->steps;
-  }
-};
+using Validator = wedgetest::StepValidator;
 
 // Weaves `name` with closings rated in preserving mode (a small trial budget, to keep the test
 // short), then resolves its wedges in preserving mode with the validator after every step.

@@ -20,16 +20,7 @@ namespace {
 
 const std::string kPlantri = STC_SHARED_DIR "/surfaces/plantri/";
 
-// Every step the resolution takes or tries, checked by the test's own validator.
-struct Validator {
-  int steps = 0;
-  std::vector<std::string> errors;
-  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
-    Validator* v = static_cast<Validator*>(u);
-    validate_step(s, st, v->errors);
-    ++v->steps;
-  }
-};
+using Validator = wedgetest::StepValidator;
 
 bool read_plantri(const char* name, Mesh& m) {
   Diag d;

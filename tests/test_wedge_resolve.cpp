@@ -25,16 +25,7 @@ using namespace stc::wedgetest;
 
 namespace {
 
-// Every step: check_wedge_state (or check_stc once no wedge is left), from the test itself.
-struct Validator {
-  int steps = 0;
-  std::vector<std::string> errors;
-  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
-    Validator* v = static_cast<Validator*>(u);
-    wedgetest::validate_step(s, st, v->errors);
-    ++v->steps;
-  }
-};
+using Validator = wedgetest::StepValidator;
 
 // Two wedges from collapsing the interior face between hexes (1,1,1) and (1,1,2).
 void two_wedges(Stc& s) {

@@ -23,15 +23,7 @@ using namespace stc::wedgetest;
 
 namespace {
 
-struct Validator {
-  int steps = 0;
-  std::vector<std::string> errors;
-  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
-    Validator* v = static_cast<Validator*>(u);
-    validate_step(s, st, v->errors);
-    ++v->steps;
-  }
-};
+using Validator = wedgetest::StepValidator;
 
 using QuadSet = std::vector<std::array<uint32_t, 4>>;
 

@@ -43,6 +43,17 @@ inline void validate_step(const Stc& s, const WedgeStep& st, std::vector<std::st
   if (v != Status::ok) errors.push_back(std::string(wedge_op_name(st.op)) + ": " + d.message());
 }
 
+// WedgeOptions::on_step target counting the steps and validating each (validate_step).
+struct StepValidator {
+  int steps = 0;
+  std::vector<std::string> errors;
+  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
+    StepValidator* v = static_cast<StepValidator*>(u);
+    validate_step(s, st, v->errors);
+    ++v->steps;
+  }
+};
+
 // The finished state: no wedge, the strict validator, and a valid hex mesh (the checks of
 // hexcheck.py: combinatorics, edge rings, vertex links, no two hexes sharing two faces) that is
 // a ball.
