@@ -1,0 +1,217 @@
+// The knot of four wedges in gmsh sphere_coarse's first closing (issue 5): which face of which
+// wedge lies on which, why no step resolves it, what a pillow separating the wedges does, and
+// that the knot search's budget is not what stops it. Every state is validated.
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "stc/check/check.h"
+#include "stc/io/surface_io.h"
+#include "stc/weave/weave.h"
+#include "stc/wedge/wedge.h"
+#include "support/wedge_fixtures.h"
+
+using namespace stc;
+using namespace stc::wedgetest;
+
+namespace {
+
+const std::string kSphere = STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj";
+
+// The weave's first closing (`stc weave` keeps it: none of its tested closings resolves).
+bool weave_sphere(Stc& s) {
+  Mesh m;
+  Diag d;
+  if (read_obj(kSphere.c_str(), m, d) != Status::ok) return false;
+  WeaveOptions plain;
+  WeaveReport wr;
+  REQUIRE_OK(weave(m, plain, s, wr, d));
+  return true;
+}
+
+// What face of which wedge a link reaches: "hex N side a".."side d", "base", "z"; "hex N" for a
+// hex that is not a wedge of ws, "quad" or "open".
+std::string role(const Stc& s, const Vec<Wedge>& ws, Link l) {
+  if (l.is_open()) return "open";
+  if (l.is_quad()) return "quad";
+  const HexId h = hex_of(l.half_face());
+  const uint32_t f = local_face(l.half_face());
+  std::string r = "hex " + std::to_string(h.idx() + 1);
+  for (const Wedge& w : ws) {
+    if (w.hex != h) continue;
+    if (f == w.base_face) return r + " base";
+    if (f == w.z_face) return r + " z";
+    for (int k = 0; k < 4; ++k)
+      if (f == w.sides[k]) return r + " side " + char('a' + k);
+  }
+  return r;
+}
+
+const Wedge* wedge_at(const Vec<Wedge>& ws, uint32_t hex1) {
+  for (const Wedge& w : ws)
+    if (w.hex.idx() + 1 == hex1) return &w;
+  return nullptr;
+}
+
+std::string base_role(const Stc& s, const Vec<Wedge>& ws, const Wedge& w) {
+  return role(s, ws, s.link[half_face(w.hex, w.base_face)]);
+}
+
+std::string side_role(const Stc& s, const Vec<Wedge>& ws, const Wedge& w, int k) {
+  return role(s, ws, s.link[half_face(w.hex, w.sides[k])]);
+}
+
+}  // namespace
+
+TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse left unhandled") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  REQUIRE(count_live_hexes(s) == 943);
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  REQUIRE(ws.size() == 4);
+  const Wedge *w940 = wedge_at(ws, 940), *w941 = wedge_at(ws, 941), *w942 = wedge_at(ws, 942),
+              *w943 = wedge_at(ws, 943);
+  REQUIRE(w940);
+  REQUIRE(w941);
+  REQUIRE(w942);
+  REQUIRE(w943);
+  // 941 and 943: a blind chord collapsed from one face, the two bases facing each other, their
+  // apexes over the same diagonal (they would meet in line).
+  CHECK(base_role(s, ws, *w941) == "hex 943 base");
+  CHECK(base_role(s, ws, *w943) == "hex 941 base");
+  uint8_t zc[4], yc[4], pzc[4], pyc[4];
+  wedge_corners(*w941, zc, yc);
+  wedge_corners(*w943, pzc, pyc);
+  const Hex8 &h941 = s.hex_nodes[w941->hex], &h943 = s.hex_nodes[w943->hex];
+  CHECK(((h941.n[yc[0]] == h943.n[pyc[0]] && h941.n[yc[2]] == h943.n[pyc[2]]) ||
+         (h941.n[yc[0]] == h943.n[pyc[2]] && h941.n[yc[2]] == h943.n[pyc[0]])));
+  // 942 lies between them: its side pairs on a side pair of each (each collapse alone would glue
+  // 942 to itself), its base on side b of 940.
+  CHECK(side_role(s, ws, *w941, 0) == "hex 942 side a");
+  CHECK(side_role(s, ws, *w941, 1) == "hex 942 side b");
+  CHECK(side_role(s, ws, *w942, 2) == "hex 943 side b");
+  CHECK(side_role(s, ws, *w942, 3) == "hex 943 side a");
+  CHECK(base_role(s, ws, *w942) == "hex 940 side b");
+  // 940's base chord runs into 941 through its side d: collapsing 940 would fold 941 a second
+  // time (a hex crossed by two base chords), which a hex of the core cannot hold.
+  CHECK(base_role(s, ws, *w940) == "hex 941 side d");
+  CHECK(side_role(s, ws, *w943, 2) == "hex 940 side d");
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  WedgeOptions o;
+  StepValidator v;
+  o.on_step = &StepValidator::on_step;
+  o.user = &v;
+  WedgeStep st;
+  CHECK(collapse_wedge(s, *w940, o, st, d) == Status::unsupported);
+  CHECK_MESSAGE(std::string(d.message()).find("whose base chord is another") != std::string::npos,
+                d.message());
+  for (const Wedge* w : {w941, w942, w943}) CHECK(collapse_wedge(s, *w, o, st, d) != Status::ok);
+  // The three without 940: only because 942's base chord goes on into the wedge 940.
+  const Wedge three[3] = {*w941, *w942, *w943};
+  CHECK(collapse_wedge_knot(s, three, 3, o, st, d) == Status::unsupported);
+  CHECK(snap.same_as(s));
+  CHECK(v.steps == 0);
+}
+
+TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, and the same case comes back") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  REQUIRE(ws.size() == 4);
+  WedgeOptions o;
+  StepValidator v;
+  o.on_step = &StepValidator::on_step;
+  o.user = &v;
+  // A pillow around 941, 942 and 943 (the wedges stay inside it): none of them touches 940 now.
+  const HexId set[3] = {HexId(940), HexId(941), HexId(942)};
+  WedgeStep st;
+  REQUIRE_OK(pillow_hexes(s, set, 3, o, st, d));
+  CHECK(count_live_hexes(s) == 948);
+  CHECK(count_wedge_hexes(s) == 4);
+  Vec<Wedge> after;
+  REQUIRE_OK(find_wedges(s, after, d));
+  Vec<Wedge> three;
+  for (const Wedge& w : after)
+    if (w.hex.idx() + 1 != 940) REQUIRE(three.push_back(w));
+  REQUIRE(three.size() == 3);
+  for (const Wedge& w : three)
+    for (int k = 0; k < 5; ++k) {
+      const Link l = s.link[half_face(w.hex, k < 4 ? w.sides[k] : w.base_face)];
+      CHECK_FALSE((l.is_half_face() && hex_of(l.half_face()).idx() + 1 == 940));
+    }
+  // The three collapse at once (the meeting bases go, the closed side paths go, 942's base
+  // opens the next wedge in a pillow hex): two wedges are left, 940 and that one.
+  WedgeOptions plain = o;
+  plain.fold_knot_faces = false;
+  REQUIRE_OK(collapse_wedge_knot(s, three.data(), three.size(), plain, st, d));
+  CHECK(count_live_hexes(s) == 945);
+  CHECK(count_wedge_hexes(s) == 2);
+  CHECK_FALSE(st.resolved);
+  CHECK(v.errors.empty());
+  CHECK(v.steps == 2);
+  // The new wedge's base lies on a side of 940: the unhandled case, one layer out.
+  REQUIRE_OK(find_wedges(s, after, d));
+  REQUIRE(after.size() == 2);
+  const Wedge* nw = wedge_at(after, st.next.hex.idx() + 1);
+  REQUIRE(nw);
+  CHECK(base_role(s, after, *nw) == "hex 940 side b");
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  CHECK(collapse_wedge(s, *nw, o, st, d) == Status::unsupported);
+  CHECK(snap.same_as(s));
+}
+
+TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after the knot collapses") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  WedgeOptions o;
+  StepValidator v;
+  o.on_step = &StepValidator::on_step;
+  o.user = &v;
+  WedgeStep st;
+  // With folds the whole knot collapses into four wedges sharing one apex (its base diagonals
+  // all merge into one node); two of their base chords go on into one hex.
+  REQUIRE_OK(collapse_wedge_knot(s, ws.data(), ws.size(), o, st, d));
+  CHECK(v.errors.empty());
+  Vec<Wedge> four;
+  REQUIRE_OK(find_wedges(s, four, d));
+  REQUIRE(four.size() == 4);
+  for (const Wedge& w : four) CHECK(w.apex == four[0].apex);
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  // The search without the mesh-size bound: it stops before the budget (every path up to its
+  // depth bound tried), with and without knot folds, and changes nothing.
+  for (int folds = 0; folds < 2; ++folds) {
+    CAPTURE(folds);
+    ResolveOptions ro;
+    ro.wedge = o;
+    ro.search_trials = 2000;
+    ro.search_work = 0;
+    ro.knot_folds = folds != 0;
+    ResolutionReport r;
+    CHECK(resolve_wedges(s, ro, r, d) != Status::ok);
+    CHECK(r.searched);
+    CHECK(r.search_trials > 0);
+    CHECK(r.search_trials < ro.search_trials);
+    CHECK(snap.same_as(s));
+  }
+  CHECK(v.errors.empty());
+}
