@@ -173,6 +173,55 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
   CHECK(snap.same_as(s));
 }
 
+TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and the same case comes back") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  const Wedge* w940 = wedge_at(ws, 940);
+  REQUIRE(w940);
+  WedgeOptions o;
+  StepValidator v;
+  o.on_step = &StepValidator::on_step;
+  o.user = &v;
+  // 940 has one way to be driven, which forms a degree-2 2-cell.
+  DriveCandidates c;
+  REQUIRE_OK(drive_candidates(s, *w940, c, d));
+  REQUIRE(c.count == 1);
+  CHECK(c.c[0].doublet);
+  WedgeStep st;
+  REQUIRE_OK(drive_wedge(s, *w940, c.c[0], o, st, d));
+  CHECK(st.degree2 == 1);
+  // 940 is a plain hex now: 942's base chord no longer goes on into a wedge, and 941-943
+  // collapse at once; 940 becomes the wedge of 942's base chord.
+  Vec<Wedge> after;
+  REQUIRE_OK(find_wedges(s, after, d));
+  Vec<Wedge> three;
+  for (const Wedge& w : after)
+    if (w.hex.idx() + 1 >= 941 && w.hex.idx() + 1 <= 943) REQUIRE(three.push_back(w));
+  REQUIRE(three.size() == 3);
+  WedgeOptions plain = o;
+  plain.fold_knot_faces = false;
+  REQUIRE_OK(collapse_wedge_knot(s, three.data(), three.size(), plain, st, d));
+  CHECK(count_wedge_hexes(s) == 2);
+  CHECK(st.next.hex.idx() + 1 == 940);
+  CHECK(v.errors.empty());
+  CHECK(v.steps == 2);
+  // The driven wedge's base now lies on a side of that wedge: the unhandled case again.
+  REQUIRE_OK(find_wedges(s, after, d));
+  REQUIRE(after.size() == 2);
+  const Wedge* driven = after[0].hex == st.next.hex ? &after[1] : &after[0];
+  CHECK(base_role(s, after, *driven) == "hex 940 side b");
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  CHECK(collapse_wedge(s, *driven, o, st, d) == Status::unsupported);
+  CHECK(snap.same_as(s));
+}
+
 TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after the knot collapses") {
   Stc s;
   if (!weave_sphere(s)) {
