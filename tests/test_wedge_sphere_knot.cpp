@@ -109,8 +109,16 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
   o.on_step = &StepValidator::on_step;
   o.user = &v;
   WedgeStep st;
+  {
+    WedgeOptions off = o;
+    off.collapse_through_wedges = false;
+    CHECK(collapse_wedge(s, *w940, off, st, d) == Status::unsupported);
+    CHECK_MESSAGE(std::string(d.message()).find("whose base chord is another") != std::string::npos,
+                  d.message());
+  }
+  // Going on through 941 would give 941's z face to the wedge 942 (941's side pair lies on it).
   CHECK(collapse_wedge(s, *w940, o, st, d) == Status::unsupported);
-  CHECK_MESSAGE(std::string(d.message()).find("whose base chord is another") != std::string::npos,
+  CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 941") != std::string::npos,
                 d.message());
   for (const Wedge* w : {w941, w942, w943}) CHECK(collapse_wedge(s, *w, o, st, d) != Status::ok);
   // The three without 940: only because 942's base chord goes on into the wedge 940.
@@ -161,7 +169,8 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
   CHECK_FALSE(st.resolved);
   CHECK(v.errors.empty());
   CHECK(v.steps == 2);
-  // The new wedge's base lies on a side of 940: the unhandled case, one layer out.
+  // The new wedge's base lies on a side of 940: the same case, one layer out. Going on through
+  // 940 is refused too: its second merge would make another hex degenerate.
   REQUIRE_OK(find_wedges(s, after, d));
   REQUIRE(after.size() == 2);
   const Wedge* nw = wedge_at(after, st.next.hex.idx() + 1);
@@ -169,7 +178,9 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
   CHECK(base_role(s, after, *nw) == "hex 940 side b");
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
-  CHECK(collapse_wedge(s, *nw, o, st, d) == Status::unsupported);
+  CHECK(collapse_wedge(s, *nw, o, st, d) == Status::invalid_argument);
+  CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 940") != std::string::npos,
+                d.message());
   CHECK(snap.same_as(s));
 }
 
@@ -211,14 +222,17 @@ TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and t
   CHECK(st.next.hex.idx() + 1 == 940);
   CHECK(v.errors.empty());
   CHECK(v.steps == 2);
-  // The driven wedge's base now lies on a side of that wedge: the unhandled case again.
+  // The driven wedge's base now lies on a side of that wedge: the same case again, and going
+  // on through 940 would make another hex degenerate.
   REQUIRE_OK(find_wedges(s, after, d));
   REQUIRE(after.size() == 2);
   const Wedge* driven = after[0].hex == st.next.hex ? &after[1] : &after[0];
   CHECK(base_role(s, after, *driven) == "hex 940 side b");
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
-  CHECK(collapse_wedge(s, *driven, o, st, d) == Status::unsupported);
+  CHECK(collapse_wedge(s, *driven, o, st, d) == Status::invalid_argument);
+  CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 940") != std::string::npos,
+                d.message());
   CHECK(snap.same_as(s));
 }
 
@@ -263,4 +277,57 @@ TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after 
     CHECK(snap.same_as(s));
   }
   CHECK(v.errors.empty());
+}
+
+namespace {
+
+// Watches a resolution for collapses that went on through a second wedge (WedgeStep::through)
+// and checks each state they leave.
+struct ThroughWatch {
+  StepValidator v;
+  int through = 0;
+  std::vector<std::string> errors;
+  static void on_step(void* u, const Stc& s, const WedgeStep& st) {
+    ThroughWatch* t = static_cast<ThroughWatch*>(u);
+    StepValidator::on_step(&t->v, s, st);
+    if (!st.through) return;
+    ++t->through;
+    if (st.op != WedgeOp::collapse_wedge) t->errors.push_back("a through step is no collapse");
+    // The new wedges (none when both reached the surface) are live wedges as described, and the
+    // collapsed hex is gone.
+    Diag d;
+    Wedge a, b;
+    if ((st.next.hex.valid() && describe_wedge(s, st.next.hex, st.next.z_face, a, d) != Status::ok) ||
+        (st.second.hex.valid() &&
+         describe_wedge(s, st.second.hex, st.second.z_face, b, d) != Status::ok))
+      t->errors.push_back(d.message());
+    if (st.resolved == st.next.hex.valid()) t->errors.push_back("resolved but a wedge follows");
+    if (s.hex_flags[st.hex] & kHexAlive) t->errors.push_back("the collapsed wedge hex is alive");
+  }
+};
+
+}  // namespace
+
+TEST_CASE("sphere knot: the knot search goes on through wedges, every such state valid") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  ThroughWatch t;
+  ResolveOptions ro;
+  ro.wedge.on_step = &ThroughWatch::on_step;
+  ro.wedge.user = &t;
+  ResolutionReport r;
+  // Still no path within the default budget; on the way, collapses through a wedge are taken
+  // (each validated, and undone with the path).
+  CHECK(resolve_wedges(s, ro, r, d) != Status::ok);
+  CHECK(r.searched);
+  CHECK(t.through > 0);
+  CHECK(t.v.errors.empty());
+  CHECK(t.errors.empty());
+  CHECK(snap.same_as(s));
 }

@@ -813,6 +813,200 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
   return finish_wedge_step(s, snap, o, step, d);
 }
 
+namespace {
+
+Status mark_new_wedge(Stc& s, HexId h, uint32_t f, int* made, WedgeStep& step, Diag& d);
+
+// collapse_wedge when the base face of w (A) lies on side face g of the wedge pw (B): A's
+// collapse folds g (A's base diagonal is a diagonal of g), so B would be folded twice, and
+// its two folds share one of B's blade edges. The step goes on through B at once: B goes too,
+// collapsed along A's chord (from g to the opposite face), which merges the diagonal of that
+// face under the new apex; of the four faces around g, the one sharing B's blade with B's z
+// face takes B's z (its hex across becomes B's wedge, one hex sideways: step.second), the two
+// sharing the other blade are glued (as any collapse glues them), and the hex across the
+// opposite face becomes A's wedge (step.next). Two wedges go, two come; either face on a
+// surface quad instead: the merges fold the quad, it goes, and that wedge is resolved. Refused
+// (nothing changed) when a face that would be opened is a wedge's, when the faces to glue
+// cannot be, or when a merge would make another hex or quad degenerate, pinch the surface or
+// leave a surface node of valence two (unless o allows it).
+Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t g,
+                              const WedgeOptions& o, WedgeStep& step, Diag& d) {
+  const HexId wh = w.hex, bh = pw.hex;
+  uint8_t zc[4], yc[4];
+  wedge_corners(w, zc, yc);
+  const NodeId y0 = s.hex_nodes[wh].n[yc[0]], y2 = s.hex_nodes[wh].n[yc[2]];
+  const Link la = s.link[half_face(wh, w.sides[0])], lb = s.link[half_face(wh, w.sides[1])];
+  const Link lc = s.link[half_face(wh, w.sides[2])], ld = s.link[half_face(wh, w.sides[3])];
+  const Hex8 bx = s.hex_nodes[bh];
+  // B's corners after the first merge (y2 -> y0).
+  NodeId bn[8];
+  for (int i = 0; i < 8; ++i) bn[i] = bx.n[i] == y2 ? y0 : bx.n[i];
+  int p = -1;
+  for (int i = 0; i < 2; ++i)
+    if (bn[hex::kFaceCorners[g][i]] == y0 && bn[hex::kFaceCorners[g][i + 2]] == y0) p = i;
+  if (p < 0)
+    return d.fail(Status::unsupported,
+                  "collapse_wedge at hex %u: its base diagonal is no diagonal of side face %u of "
+                  "the wedge hex %u: not handled", wh.idx() + 1, g + 1, bh.idx() + 1);
+  // A's wedge in B: z' = g with apex y0 at position p; its base g^1, the corners under z'.
+  const uint32_t gb = g ^ 1u, axis = axis_of(g);
+  uint8_t gz[4], gy[4];
+  for (int k = 0; k < 4; ++k) {
+    gz[k] = hex::kFaceCorners[g][(p + k) & 3];
+    gy[k] = 0;
+    for (int e = 4 * int(axis); e < 4 * int(axis) + 4; ++e) {
+      if (hex::kEdgeCorners[e][0] == gz[k]) gy[k] = hex::kEdgeCorners[e][1];
+      if (hex::kEdgeCorners[e][1] == gz[k]) gy[k] = hex::kEdgeCorners[e][0];
+    }
+  }
+  const NodeId u2 = bn[gy[0]], v2 = bn[gy[2]];
+  // The faces around g: side[j] on g's edge (p+j, p+j+1); pairs (0,1) and (2,3) share a blade.
+  uint32_t side[4];
+  for (int j = 0; j < 4; ++j) {
+    const int e = hex::kFaceEdges[g][(p + j) & 3];
+    side[j] = hex::kEdgeFaces[e][0] == int(g) ? hex::kEdgeFaces[e][1] : hex::kEdgeFaces[e][0];
+  }
+  int zk = -1;
+  for (int j = 0; j < 4; ++j)
+    if (side[j] == pw.z_face) zk = j;
+  if (zk < 0 || u2 == v2)
+    return d.fail(Status::unsupported,
+                  "collapse_wedge at hex %u: the wedge hex %u is folded beside its side face %u "
+                  "otherwise: not handled", wh.idx() + 1, bh.idx() + 1, g + 1);
+  const uint32_t xf = side[zk ^ 1];  // takes B's z
+  const uint32_t f1 = side[2 * (1 - zk / 2)], f2 = side[2 * (1 - zk / 2) + 1];  // glued
+  // B's links as they are once A's sides are glued: a face of B on a side of A then faces what
+  // lay across A's partner side.
+  auto after_a = [&](Link l) {
+    if (!l.is_half_face() || hex_of(l.half_face()) != wh) return l;
+    for (int k = 0; k < 4; ++k)
+      if (local_face(l.half_face()) == w.sides[k]) return s.link[half_face(wh, w.sides[k ^ 1])];
+    return Link::open();  // A's z or base: refused below as an open face
+  };
+  const Link lx = after_a(s.link[half_face(bh, xf)]), lbase = after_a(s.link[half_face(bh, gb)]);
+  const Link l1 = after_a(s.link[half_face(bh, f1)]), l2 = after_a(s.link[half_face(bh, f2)]);
+  char why[200];
+  // The faces that open (a hex across, not a wedge, becomes one) or fold (a quad, removed).
+  const Link opened[2] = {lbase, lx};
+  const char* what[2] = {"the face across", "the face taking its z face"};
+  for (int k = 0; k < 2; ++k) {
+    const Link l = opened[k];
+    if (l.is_open())
+      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
+                    "%s is open: not handled", wh.idx() + 1, bh.idx() + 1, what[k]);
+    if (!l.is_half_face()) continue;
+    const HexId h = hex_of(l.half_face());
+    if (h == wh || h == bh || (s.hex_flags[h] & kHexWedge))
+      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
+                    "%s is on the wedge hex %u: not handled", wh.idx() + 1, bh.idx() + 1,
+                    what[k], h.idx() + 1);
+  }
+  const HexId ha = lbase.is_half_face() ? hex_of(lbase.half_face()) : HexId();
+  const HexId hb = lx.is_half_face() ? hex_of(lx.half_face()) : HexId();
+  const QuadId qa = lbase.is_quad() ? lbase.quad() : QuadId();
+  const QuadId qb = lx.is_quad() ? lx.quad() : QuadId();
+  if (ha.valid() && ha == hb)
+    return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: both "
+                  "new wedges would be hex %u: not handled", wh.idx() + 1, bh.idx() + 1,
+                  ha.idx() + 1);
+  if (!can_glue(bh, l1, l2, why, sizeof why))
+    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u through the wedge hex %u: %s",
+                  wh.idx() + 1, bh.idx() + 1, why);
+  if (merge_conflict(s, y0, y2, wh, bh, QuadId(), why, sizeof why))
+    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
+  Vec<uint8_t> surf(s.alloc());
+  STC_TRY(surface_node_mask(s, surf, d));
+  // Two surface nodes merged diagonally pinch the surface, unless they fold a quad that goes.
+  auto on_quad = [&](QuadId q, NodeId a, NodeId b) {
+    return q.valid() && quad_has(s.quad_nodes[q], a) && quad_has(s.quad_nodes[q], b);
+  };
+  const NodeId a2 = u2 == y0 ? y2 : u2, b2 = v2 == y0 ? y2 : v2;  // when y0 is one, y2 may be
+  if ((surf[y0.idx()] && surf[y2.idx()]) ||
+      (surf[u2.idx()] && surf[v2.idx()] && !on_quad(qa, u2, v2) && !on_quad(qb, u2, v2) &&
+       !on_quad(qa, a2, b2) && !on_quad(qb, a2, b2)))
+    return d.fail(Status::invalid_argument,
+                  "collapse_wedge at hex %u through the wedge hex %u: a merge joins two surface "
+                  "nodes diagonally (the surface would be pinched)", wh.idx() + 1, bh.idx() + 1);
+  const uint32_t index = step.index;
+  step = WedgeStep{};
+  step.index = index;
+  step.op = WedgeOp::collapse_wedge;
+  step.hex = wh;
+  step.node_a = y0;
+  step.node_b = y2;
+  step.through = true;
+  // A quad that folds: the corner of its folding diagonal gives the loop case (the first one's).
+  const QuadId qs[2] = {qa, qb};
+  const uint32_t qf[2] = {gb, xf};
+  for (int k = 0; k < 2; ++k) {
+    if (!qs[k].valid()) continue;
+    NodeId m[4];
+    for (int i = 0; i < 4; ++i) {
+      m[i] = bn[hex::kFaceCorners[qf[k]][i]];
+      if (m[i] == v2) m[i] = u2;
+    }
+    int fold = -1;
+    for (int i = 0; i < 2; ++i)
+      if (m[i] == m[i + 2]) fold = i;
+    if (fold < 0)
+      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
+                    "surface quad %u does not fold: not handled", wh.idx() + 1, bh.idx() + 1,
+                    qs[k].idx() + 1);
+    STC_TRY(check_surface_collapse(s, qs[k], bx.n[hex::kFaceCorners[qf[k]][fold]], o,
+                                   "collapse_wedge", wh, -1, step.quad.valid() ? nullptr : &step, d));
+  }
+  StcSnapshot snap(s.alloc());
+  STC_TRY(snap.save(s, d));
+  glue(s, la, lb);
+  glue(s, lc, ld);
+  kill_hex(s, wh);
+  s.node_xyz[y0] = merged_position(s, surf, y0, y2);
+  merge_nodes(s, y0, y2);
+  surf[y0.idx()] = surf[y0.idx()] | surf[y2.idx()];
+  glue(s, s.link[half_face(bh, f1)], s.link[half_face(bh, f2)]);
+  if (ha.valid()) s.link[lbase.half_face()] = Link::open();
+  if (hb.valid()) s.link[lx.half_face()] = Link::open();
+  for (int k = 0; k < 2; ++k)
+    if (qs[k].valid()) s.quad_link[qs[k]] = HalfFaceId();
+  kill_hex(s, bh);
+  // The second merge's conflicts, on the names after the first (u2 or v2 may be y0).
+  if (merge_conflict(s, u2, v2, ha, hb, qa, why, sizeof why, HexId(), HexId(), qb)) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u through the wedge hex %u: %s",
+                  wh.idx() + 1, bh.idx() + 1, why);
+  }
+  {
+    const bool keep_u = surf[u2.idx()] || !surf[v2.idx()];
+    const NodeId keep = keep_u ? u2 : v2, drop = keep_u ? v2 : u2;
+    s.node_xyz[keep] = merged_position(s, surf, keep, drop);
+    merge_nodes(s, keep, drop);
+  }
+  // Folded quads go, the higher id first (remove_quad moves the last quad).
+  QuadId q0 = qa, q1 = qb;
+  if (q0.valid() && q1.valid() && q0 < q1) {
+    const QuadId t = q0;
+    q0 = q1;
+    q1 = t;
+  }
+  if (q0.valid()) remove_quad(s, q0);
+  if (q1.valid()) remove_quad(s, q1);
+  Status st = Status::ok;
+  int made = 0;
+  if (ha.valid()) st = mark_new_wedge(s, ha, local_face(lbase.half_face()), &made, step, d);
+  if (st == Status::ok && hb.valid())
+    st = mark_new_wedge(s, hb, local_face(lx.half_face()), &made, step, d);
+  if (st != Status::ok) {
+    Diag scratch;
+    (void)snap.restore(s, scratch);
+    return st;
+  }
+  step.resolved = made == 0;
+  return finish_wedge_step(s, snap, o, step, d);
+}
+
+}  // namespace
+
 Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep& step, Diag& d) {
   Wedge w;
   STC_TRY(describe_wedge(s, w0.hex, w0.z_face, w, d));
@@ -854,6 +1048,9 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
       uint8_t pzc[4], pyc[4];
       if (ok) wedge_corners(pw, pzc, pyc);
       const Hex8& px = s.hex_nodes[prev];
+      if (ok && pw.base_face != local_face(ly.half_face()) && pw.z_face != local_face(ly.half_face()) &&
+          o.collapse_through_wedges)
+        return collapse_through_wedge(s, w, pw, local_face(ly.half_face()), o, step, d);
       if (!ok || pw.base_face != local_face(ly.half_face()))
         return d.fail(Status::unsupported,
                       "collapse_wedge at hex %u: the previous hex %u on the base chord is a wedge "

@@ -165,6 +165,8 @@ struct WedgeStep {
   LoopCase loop_case = LoopCase::none;  // surface events: the Figure 14 case
   DriveDirection direction = DriveDirection::straight;  // drives: the candidate used
   bool resolved = false;         // the wedge left the mesh (no wedge follows)
+  bool through = false;          // collapse_wedge went on through the wedge across its base (the
+                                 // base lay on its side): next is this wedge's, second that one's
   Wedge next;                    // the wedge after the step, when !resolved (and not pillow)
   Wedge second;                  // collapse_interior_face: the other wedge; collapse_wedge: the
                                  // wedge it met (both resolved)
@@ -192,6 +194,10 @@ struct WedgeOptions {
   // ends of their paths fold), and fold the faces of other hexes that its merges join
   // diagonally. Off: such a knot is refused (unsupported), as before.
   bool fold_knot_faces = true;
+  // collapse_wedge: when the previous hex on the base chord is a wedge whose side face this base
+  // face is, go on through it in the same step (it is folded a second time and goes too; its
+  // wedge moves one hex sideways, the collapsing one on along its chord). Off: unsupported.
+  bool collapse_through_wedges = true;
 };
 
 // The end of every operation (shared by the wedge files): rebuilds the dual, validates (when
