@@ -1,6 +1,7 @@
 // The knot of four wedges in gmsh sphere_coarse's first closing (issue 5): which face of which
 // wedge lies on which, why no step resolves it, what a pillow separating the wedges does, and
-// that the knot search's budget is not what stops it. Every state is validated.
+// that the knot search's budget is not what stops it; and the collapse that goes on through a
+// wedge (WedgeStep::through), on the sphere's search and on c3_F14_00009. Every state validated.
 #include <doctest/doctest.h>
 
 #include <string>
@@ -330,4 +331,41 @@ TEST_CASE("sphere knot: the knot search goes on through wedges, every such state
   CHECK(t.v.errors.empty());
   CHECK(t.errors.empty());
   CHECK(snap.same_as(s));
+}
+
+TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through wedges, every step valid") {
+  Mesh m;
+  Diag d;
+  if (read_obj(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00009.obj", m, d) != Status::ok) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  // What `stc weave` does: closings tested with these options, then the kept one resolved.
+  ResolveOptions ro;
+  WeaveOptions wo;
+  wo.resolve = &ro;
+  Stc s;
+  WeaveReport wr;
+  REQUIRE_OK(weave(m, wo, s, wr, d));
+  CHECK(wr.closings_resolved > 0);
+  StcSnapshot woven;
+  REQUIRE_OK(woven.save(s, d));
+  ThroughWatch t;
+  ResolveOptions ro2 = ro;
+  ro2.wedge.on_step = &ThroughWatch::on_step;
+  ro2.wedge.user = &t;
+  ResolutionReport r;
+  REQUIRE_OK(resolve_wedges(s, ro2, r, d));
+  CHECK(t.v.errors.empty());
+  CHECK(t.errors.empty());
+  CHECK(t.through > 0);
+  CHECK(r.collapsed + r.driven + r.met == r.wedges);
+  check_resolved(s);
+  // Without the move that closing does not resolve.
+  REQUIRE_OK(woven.restore(s, d));
+  ResolveOptions off = ro;
+  off.wedge.collapse_through_wedges = false;
+  ResolutionReport r2;
+  CHECK(resolve_wedges(s, off, r2, d) != Status::ok);
+  CHECK(woven.same_as(s));
 }
