@@ -197,6 +197,10 @@ struct WedgeOptions {
   // collapse_wedge: when the previous hex on the base chord is a wedge whose side face this base
   // face is, go on through it in the same step (it is folded a second time and goes too; its
   // wedge moves one hex sideways, the collapsing one on along its chord). Off: unsupported.
+  // Measured (plantri survey, default mode): 73 of 74 meshes the same; c3_F14_00009 keeps a
+  // closing that now resolves (82 hexes, was 99; 10 quads changed, was 14; min SJ 0.030, was
+  // 0.056; no inverted hex either way). sphere_coarse still has no path (its first step would
+  // give a z face to a wedge).
   bool collapse_through_wedges = true;
 };
 
@@ -234,9 +238,10 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // face shrinks to one edge, no surface quad is removed, and face digons may be left around
 // that edge (resolve_wedges pillows them). Refused (nothing changed) when two surface quads
 // would be glued, a hex would be glued to itself, another hex would lose a node, or either
-// merged diagonal joins two surface nodes; unsupported when the previous hex is a wedge whose
-// base chord is another (this base face is its side face) or when the two wedges are also
-// glued across a side face.
+// merged diagonal joins two surface nodes; unsupported when the two wedges are also glued
+// across a side face, or when the previous hex is a wedge whose base chord is another (this base
+// face is its side face) and going on through it (WedgeOptions::collapse_through_wedges) is off
+// or not handled (a face it would open lies on a wedge).
 Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& step, Diag& d);
 
 // Collapses two wedges glued to each other across a side pair (the two faces sharing a blade
