@@ -3,6 +3,8 @@
 // walk, an edge list walk; nothing rescans the front.
 #include "stc/weave/front.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1738,6 +1740,29 @@ int Front::debug_duplicate_face() const {
     if (same >= 3) return int(a);
   }
   return -1;
+}
+
+bool Front::has_face_on_three_sides(Vec<uint64_t>& key, bool* answer) const {
+  *answer = false;
+  const size_t nh = hex_corners_.size();
+  if (!key.resize(2 * 6 * nh)) return false;
+  for (size_t a = 0; a < 6 * nh; ++a) {
+    uint32_t x[4];
+    for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]).idx();
+    std::sort(x, x + 4);
+    key[2 * a] = uint64_t(x[0]) << 32 | x[1];
+    key[2 * a + 1] = uint64_t(x[2]) << 32 | x[3];
+  }
+  // Sort the pairs as 128-bit keys (an index array would need a second scratch).
+  struct P { uint64_t hi, lo; };
+  P* p = reinterpret_cast<P*>(key.data());
+  std::sort(p, p + 6 * nh, [](const P& u, const P& v) { return u.hi != v.hi ? u.hi < v.hi : u.lo < v.lo; });
+  for (size_t a = 0; a + 2 < 6 * nh; ++a)
+    if (p[a].hi == p[a + 2].hi && p[a].lo == p[a + 2].lo) {
+      *answer = true;
+      break;
+    }
+  return true;
 }
 
 // ---- canonical hash -----------------------------------------------------------------------

@@ -173,9 +173,23 @@ struct Tuning {
   int w_irr;
   int slack;
   int layers;
+  bool fill_search = false;  // the search once the hexes fill the volume (kFillWay)
 };
 constexpr Tuning kTunings[] = {{4, 0, 0}, {0, 1, 1}, {0, 0, 1}};
 constexpr int kNumTunings = sizeof kTunings / sizeof kTunings[0];
+// The way tried when all of those fail (so every volume they close is woven as before): the
+// plain greedy, which hands its front to the search (stepping to the smallest front the search
+// reaches, as for a stuck front) once its hexes hold kFillFraction of the enclosed volume. There
+// the fronts have met in space: the greedy's next placements are mostly inverted at once
+// (bentrod_coarse: a third of the placements up to 238 hexes, 26 of 43 of the next ones, at
+// 281 hexes and a front of 190 quads) and the front grows again; the search, which does not
+// grow the front without need, closes it instead.
+constexpr Tuning kFillWay = {4, 0, 0, true};
+constexpr double kFillFraction = 0.9;
+// Steps between two measures of the hexes' volume in that way (a pass over the way's hexes).
+constexpr uint64_t kFillEvery = 32;
+// Searches the fill way may run after the fill (each within the search's state budget).
+constexpr uint32_t kFillSearches = 64;
 
 // Inlined: evaluate calls it a few times per dart, and most calls end at the first test.
 __attribute__((always_inline)) inline void consider(const Front& f, OpKind k, uint32_t dart,
@@ -281,6 +295,34 @@ struct ClosingJudge {
   uint32_t more_states = 0;
 };
 
+// Front nodes of valence 2 (a front with one takes no layer).
+size_t valence2_nodes(const Front& f) {
+  size_t n = 0;
+  for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
+    if (!f.quad_alive(q)) continue;
+    for (uint32_t i = 0; i < 4; ++i) {
+      const uint32_t d = 4 * q + i;
+      n += f.node_dart(f.dart_node(d)) == d && f.rotate(f.rotate(d)) == d;
+    }
+  }
+  return n;
+}
+// A front component of two quads on the same four nodes that may not be joined (an edge would
+// be left with fewer than three hexes): any hex on either puts their face on a third hex side,
+// so no valid closing follows.
+bool dead_pair(const Front& f) {
+  for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
+    if (!f.quad_alive(q)) continue;
+    const uint32_t p = f.twin(4 * q) >> 2;
+    if (p == q || (f.twin(4 * q + 1) >> 2) != p || (f.twin(4 * q + 2) >> 2) != p ||
+        (f.twin(4 * q + 3) >> 2) != p || p < q)
+      continue;
+    if (f.check(Op{OpKind::glue, 4 * q}).refusal != Refusal::ok) return true;
+  }
+  return false;
+}
+static const size_t kVal2Weight = getenv("STC_HO_V2W") ? size_t(atoi(getenv("STC_HO_V2W"))) : 4;
+
 class FrontSearch {
  public:
   explicit FrontSearch(Alloc& a)
@@ -295,6 +337,15 @@ class FrontSearch {
     float front_weight = 5;   // weight of the front size in the order states are taken
     bool root_layer = false;  // search from the root with a layer on it (see kLayerTrials)
     bool lazy = false;        // children built when taken (run_lazy), for larger fronts
+    // Quad slots of the root that no operation may touch (nonzero entries; null: none): the
+    // other components of a front whose one component is searched alone. A state whose front
+    // holds only those is a closing.
+    const Vec<uint8_t>* frozen = nullptr;
+    // run_lazy's best partial state must take a layer (no front node of valence 2): a search
+    // from a layer on it may close it when the search from it cannot.
+    bool partial_layerable = false;
+    // States with a dead pair (dead_pair) are not expanded.
+    bool prune_dead = false;
     // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
     // with *timed_out set.
     std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
@@ -343,7 +394,12 @@ class FrontSearch {
                   const Later& later, Diag& d) {
     bool root_done = false;
     best_partial = kNone;
-    size_t best_front = root_.num_front_quads();
+    const auto partial_size = [&](const Front& f) {
+      size_t n = f.num_front_quads();
+      if (lim.partial_layerable) n += kVal2Weight * valence2_nodes(f);
+      return n;
+    };
+    size_t best_front = partial_size(root_);
     float best_cost = 0;
     uint32_t s;
     while (take(lim, later, *expanded, &s)) {
@@ -352,14 +408,16 @@ class FrontSearch {
         continue;
       }
       if (root_done && !insert(cur_.canonical_hash(cs_))) continue;  // seen
+      if (root_done && lim.prune_dead && dead_pair(cur_)) continue;
       root_done = true;
       ++*expanded;
       // The smallest front taken (cheapest among equals): where a search that does not close
       // the front can leave it.
+      const size_t size = partial_size(cur_);
       if (((cur_.num_front_quads() ^ root_.num_front_quads()) & 1) == 0 &&
-          (cur_.num_front_quads() < best_front ||
-          (best_partial != kNone && cur_.num_front_quads() == best_front && nodes_[s].cost < best_cost))) {
-        best_front = cur_.num_front_quads();
+          (size < best_front ||
+          (best_partial != kNone && size == best_front && nodes_[s].cost < best_cost))) {
+        best_front = size;
         best_cost = nodes_[s].cost;
         best_partial = s;
       }
@@ -375,12 +433,12 @@ class FrontSearch {
         const OpEffect fx = cur_.check(op);
         if (fx.refusal != Refusal::ok) continue;
         const int after = int(fq) + fx.front_change;
-        if (after > int(lim.max_front)) continue;
+        if (after - int(frozen_quads_) > int(lim.max_front)) continue;
         float hexes = 1;
         if (op.kind == OpKind::glue) hexes = 0;
         else if (op.kind == OpKind::wedge_glue || op.kind == OpKind::collapse) hexes = lim.wedge_cost;
         else if (op.kind == OpKind::layer) hexes = float(fq);
-        if (after == 0) {
+        if (after == int(frozen_quads_)) {
           bool stop = false;
           STC_TRY(closing(s, op, out, found, &stop, d));
           if (stop) return Status::ok;
@@ -407,7 +465,12 @@ class FrontSearch {
     nodes_.clear();
     heap_.clear();
     STC_TRY(root_.copy_from(root, d));
-    prefix_layer_ = lim.root_layer;
+    frozen_ = lim.frozen;
+    frozen_quads_ = 0;
+    if (frozen_)
+      for (uint32_t q = 0; q < frozen_->size() && q < root.num_quad_slots(); ++q)
+        frozen_quads_ += (*frozen_)[q] && root.quad_alive(q);
+    prefix_layer_ = lim.root_layer && !frozen_;
     if (prefix_layer_) {
       if (root_.check(Op{OpKind::layer, kNoDart}).refusal != Refusal::ok) return Status::ok;
       STC_TRY(root_.apply(Op{OpKind::layer, kNoDart}, nullptr, d));
@@ -433,7 +496,7 @@ class FrontSearch {
       for (const Op& op : ops_) {
         const OpEffect fx = cur_.check(op);
         if (fx.refusal != Refusal::ok) continue;
-        if (cur_.num_front_quads() + fx.front_change > lim.max_front) continue;
+        if (cur_.num_front_quads() + fx.front_change - frozen_quads_ > lim.max_front) continue;
         STC_TRY(child_.copy_from(cur_, d));
         const size_t w0 = child_.wedges().size(), h0 = child_.stats().hexes;
         if (child_.apply(op, nullptr, d) != Status::ok) {
@@ -453,7 +516,7 @@ class FrontSearch {
         }
         const float cost = nodes_[s].cost + float(child_.stats().hexes - h0) +
                            lim.wedge_cost * float(child_.wedges().size() - w0);
-        if (child_.num_front_quads() == 0) {
+        if (child_.num_front_quads() == frozen_quads_) {
           bool stop = false;
           STC_TRY(closing(s, op, out, found, &stop, d));
           if (stop) return Status::ok;
@@ -544,6 +607,7 @@ class FrontSearch {
                                    OpKind::cross, OpKind::strip,  OpKind::blind, OpKind::pillow};
     for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
       if (!f.quad_alive(q)) continue;
+      if (frozen_ && q < frozen_->size() && (*frozen_)[q]) continue;
       for (uint32_t i = 0; i < 4; ++i) {
         const uint32_t dart = 4 * q + i;
         for (OpKind k : kinds) {
@@ -554,7 +618,8 @@ class FrontSearch {
         if (lim.wedges && !ops_.push_back(Op{OpKind::wedge_glue, dart})) return Status::out_of_memory;
       }
     }
-    if (2 * f.num_front_quads() <= lim.max_front && !ops_.push_back(Op{OpKind::layer, kNoDart}))
+    if (!frozen_ && 2 * f.num_front_quads() <= lim.max_front &&
+        !ops_.push_back(Op{OpKind::layer, kNoDart}))
       return Status::out_of_memory;
     return Status::ok;
   }
@@ -570,6 +635,8 @@ class FrontSearch {
   const size_t* expanded_ = nullptr;
   uint64_t stop_at_ = ~uint64_t(0);  // expanded states at which the search ends
   bool prefix_layer_ = false;        // paths start with a layer (Limits::root_layer)
+  const Vec<uint8_t>* frozen_ = nullptr;  // Limits::frozen of the current run
+  size_t frozen_quads_ = 0;               // live frozen quads (they stay on every state's front)
 };
 
 double elapsed(std::chrono::steady_clock::time_point t0) {
@@ -583,7 +650,8 @@ class Weaver {
         front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
         search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
-        rated_(alloc_), first_plan_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
+        rated_(alloc_), first_plan_(alloc_), comp_label_(alloc_), comp_queue_(alloc_),
+        frozen_mask_(alloc_), face_keys_(alloc_), saved_front_(alloc_), saved_hexes_(alloc_), saved_flags_(alloc_),
         saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
 
   Status run();
@@ -597,13 +665,26 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
-  Status search_close(bool wedges, bool* found, bool lazy = false);
+  double hex_volume() const;
+  Status search_close(bool wedges, bool* found, bool lazy = false, bool layered = false);
+  void trace_front() const;
+  // Labels the live front quads by connected component (comp_label_, kNone for dead slots);
+  // returns the number of components.
+  uint32_t label_components();
+  // The fill way's search of one component at a time; *progress when a closing of a component
+  // or a smaller one was applied.
+  Status search_components(bool* progress);
   Status search_again(FrontSearch::Limits lim, float wedge_cost, bool layered);
   // Closings whose wedges resolve (WeaveOptions::resolve).
   static Status rate_cb(void* user, const Vec<Op>& path, int* rank, bool* stop) {
     return static_cast<Weaver*>(user)->rate_closing(path, rank, stop);
   }
   Status rate_closing(const Vec<Op>& path, int* rank, bool* stop);
+  static Status comp_rate_cb(void* user, const Vec<Op>& path, int* rank, bool* stop) {
+    return static_cast<Weaver*>(user)->rate_component(path, rank, stop);
+  }
+  // Rank 0 when front_ after `path` has no face on three hex sides, else 3.
+  Status rate_component(const Vec<Op>& path, int* rank, bool* stop);
   Status check_closing(const Vec<Op>& path, int* rank);
   // The worst rank of a closing that is kept without looking further: wedges that resolve (2),
   // or, when the surface must be preserved, wedges that resolve keeping it (1: rank 2 is then
@@ -667,6 +748,11 @@ class Weaver {
   Vec<uint32_t> trial_map_, trial_qmap_;
   Vec<uint64_t> rated_;     // (volume hash, rank) of the closings of this volume tested
   Vec<Op> first_plan_;      // search_close: the closing of the first search, while searching again
+  Vec<uint32_t> comp_label_, comp_queue_;
+  Vec<uint8_t> frozen_mask_;
+  Vec<uint64_t> face_keys_;
+  const Vec<uint8_t>* search_frozen_ = nullptr;  // search_close: quads no operation may touch
+  bool partial_layerable_ = false;               // search_close: Limits::partial_layerable
   // The best closing of the volume among the ways tried so far, while a later way may do better.
   Front saved_front_;
   Vec<Hex8> saved_hexes_;
@@ -698,6 +784,13 @@ Status Weaver::step(Op op) {
                    out_.hex_nodes.size());
   new_epoch();  // before apply: a failed operation may have changed the front
   STC_TRY(front_.apply(op, &out_, d_));
+  if (knobs().dups) {
+    bool dup = false;
+    if (front_.has_face_on_three_sides(face_keys_, &dup) && dup)
+      fprintf(stderr, "face on three sides after %s at dart %u (step %llu, %zu hexes, front %zu)\n",
+              op_name(op.kind), op.dart, (unsigned long long)steps_, out_.hex_nodes.size(),
+              front_.num_front_quads());
+  }
   if ((steps_ & 15) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
   if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes)
     return d_.fail(Status::limit_exceeded, "the weave needs more than max_hexes = %zu hexes",
@@ -750,6 +843,71 @@ Status Weaver::refresh_touched() {
 // STC_WEAVE_TRACE: where the front is, from the positions it gives its nodes: the volume of the
 // way's hexes (each from the mean edge vectors of its corners) against the enclosed volume,
 // the hexes of no positive volume, and the front corners outside the surface's bounding box.
+// Sum of the signed volumes of the current front's hexes (each the triple product of its mean
+// edge along each local axis), at the front's node positions.
+double Weaver::hex_volume() const {
+  double vol = 0;
+  for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
+    Vec3 p[8];
+    for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
+    Vec3 ax[3] = {};
+    for (int e = 0; e < 12; ++e) {
+      const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
+      Vec3& t = ax[e / 4];
+      t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
+    }
+    const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
+    vol += x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
+           x.z * (y.x * z.y - y.y * z.x);
+  }
+  return vol;
+}
+
+// STC_WEAVE_TRACE: a small stuck front: its Euler characteristic (2 per sphere-like
+// component), the valences of its nodes, and what refuses each kind of operation on it.
+void Weaver::trace_front() const {
+  const Front& f = front_;
+  size_t nq = 0, darts = 0, nv = 0, bad_twin = 0;
+  uint32_t val_hist[8] = {};
+  for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
+    if (!f.quad_alive(q)) continue;
+    ++nq;
+    for (uint32_t i = 0; i < 4; ++i) {
+      const uint32_t d = 4 * q + i, t = f.twin(d);
+      ++darts;
+      if (t == kNoDart || f.twin(t) != d || f.dart_node(t) != f.dart_node((d & ~3u) | ((d + 1) & 3)))
+        ++bad_twin;
+      const NodeId v = f.quad(q).n[i];
+      if (f.node_dart(v) == d) {
+        ++nv;
+        const uint32_t val = f.valence(v);
+        val_hist[val < 7 ? val : 7]++;
+      }
+    }
+  }
+  const long euler = long(nv) - long(darts / 2) + long(nq);
+  fprintf(stderr, "stuck front: %zu quads, %zu nodes, %zu edges, Euler %ld, %zu bad twins, components of quad %u: %u; valence 2..7+:",
+          nq, nv, darts / 2, euler, bad_twin, f.any_live_quad(),
+          f.component_size(f.any_live_quad(), 1u << 20));
+  for (int k = 2; k < 8; ++k) fprintf(stderr, " %u", val_hist[k]);
+  fprintf(stderr, "\n");
+  static const OpKind kinds[] = {OpKind::glue,  OpKind::close5, OpKind::cap,   OpKind::ring,
+                                 OpKind::cross, OpKind::strip,  OpKind::blind, OpKind::pillow,
+                                 OpKind::wedge_glue};
+  for (OpKind k : kinds) {
+    uint32_t by[16] = {};
+    for (uint32_t q = 0; q < f.num_quad_slots(); ++q) {
+      if (!f.quad_alive(q)) continue;
+      for (uint32_t i = 0; i < 4; ++i) by[int(f.check(Op{k, 4 * q + i}).refusal) & 15]++;
+    }
+    fprintf(stderr, "  %s:", op_name(k));
+    for (int r = 0; r < 11; ++r)
+      if (by[r]) fprintf(stderr, " %s %u", refusal_name(Refusal(r)), by[r]);
+    fprintf(stderr, "\n");
+  }
+  fprintf(stderr, "  layer: %s\n", refusal_name(f.check(Op{OpKind::layer, kNoDart}).refusal));
+}
+
 void Weaver::trace_geometry(uint32_t c) const {
   const SurfaceComponent& comp = info_.comps[c];
   double vol = 0;
@@ -805,7 +963,70 @@ Status Weaver::stuck_failure(uint32_t c) {
                  c + 1, front_.num_front_quads(), out_.hex_nodes.size(), buf);
 }
 
-Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
+uint32_t Weaver::label_components() {
+  const uint32_t n = static_cast<uint32_t>(front_.num_quad_slots());
+  if (!comp_label_.assign(n, kNone)) return 0;
+  uint32_t comps = 0;
+  for (uint32_t q0 = 0; q0 < n; ++q0) {
+    if (!front_.quad_alive(q0) || comp_label_[q0] != kNone) continue;
+    comp_queue_.clear();
+    if (!comp_queue_.push_back(q0)) return 0;
+    comp_label_[q0] = comps;
+    for (size_t h = 0; h < comp_queue_.size(); ++h) {
+      const FrontQuad& f = front_.quad(comp_queue_[h]);
+      for (int i = 0; i < 4; ++i) {
+        const uint32_t t = f.twin[i] >> 2;
+        if (t < n && comp_label_[t] == kNone) {
+          comp_label_[t] = comps;
+          if (!comp_queue_.push_back(t)) return 0;
+        }
+      }
+    }
+    ++comps;
+  }
+  return comps;
+}
+
+Status Weaver::search_components(bool* progress) {
+  *progress = false;
+  const uint32_t comps = label_components();
+  if (comps < 2) return Status::ok;
+  const uint32_t n = static_cast<uint32_t>(front_.num_quad_slots());
+  for (uint32_t k = 0; k < comps && !*progress; ++k) {
+    if (!frozen_mask_.assign(n, 0)) return d_.fail(Status::out_of_memory, "out of memory");
+    uint32_t size = 0;
+    for (uint32_t q = 0; q < n; ++q) {
+      if (comp_label_[q] == kNone) continue;
+      frozen_mask_[q] = comp_label_[q] != k;
+      size += comp_label_[q] == k;
+    }
+    search_frozen_ = &frozen_mask_;
+    bool found = false, partial = false;
+    Status st = search_close(false, &found, true);
+    if (found && search_.best_rank > 0) found = false;
+    if (st == Status::ok && !found && opt_.allow_wedges) {
+      st = search_close(true, &found, true);
+      if (found && search_.best_rank > 0) found = false;
+    }
+    if (st == Status::ok && !found) st = search_.partial_path(plan_, &partial, d_);
+    search_frozen_ = nullptr;
+    STC_TRY(st);
+    if (knobs().trace)
+      fprintf(stderr, "component %u of %u (%u quads): %s\n", k + 1, comps, size,
+              found ? "closed" : partial ? "smaller" : "stuck");
+    if (!found && !partial) continue;
+    for (const Op& o : plan_) {
+      STC_TRY(step(o));
+      if (knobs().dups && front_.debug_duplicate_face() >= 0)
+        fprintf(stderr, "duplicate face after %s at dart %u (component search)\n", op_name(o.kind), o.dart);
+    }
+    STC_TRY(refresh_touched());
+    *progress = true;
+  }
+  return Status::ok;
+}
+
+Status Weaver::search_close(bool wedges, bool* found, bool lazy, bool layered) {
   FrontSearch::Limits lim;
   // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
   // the greedy left, and the pass with wedges usually closes it within a few hundred states.
@@ -817,10 +1038,22 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
   lim.lazy = lazy;
+  lim.root_layer = layered;
+  lim.frozen = search_frozen_;
+  lim.partial_layerable = partial_layerable_;
+  lim.prune_dead = partial_layerable_ && !getenv("STC_HO_NOPRUNE");
+  if (layered) lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
   size_t expanded = 0;
   lim.deadline = deadline_;
   search_.judge = ClosingJudge{};
-  if (opt_.resolve) {
+  if (search_frozen_) {
+    // A component's closing leaves the others: rated only for the faces it makes (one on a
+    // third hex side: wedge joins of a small component next to the rest of the mesh made them).
+    search_.judge.rate = comp_rate_cb;
+    search_.judge.user = this;
+    search_.judge.accept_rank = 0;
+    search_.judge.more_states = lim.budget / 10;
+  } else if (opt_.resolve) {
     search_.judge.rate = rate_cb;
     search_.judge.user = this;
     search_.judge.accept_rank = 1;
@@ -886,6 +1119,25 @@ Status Weaver::search_again(FrontSearch::Limits lim, float wedge_cost, bool laye
     search_.best_rank = first_rank;
   }
   if (search_.timed_out && !again) return time_limit();
+  return Status::ok;
+}
+
+Status Weaver::rate_component(const Vec<Op>& path, int* rank, bool* stop) {
+  *stop = false;
+  *rank = 3;
+  Diag d;
+  if (trial_front_.copy_from(front_, d) != Status::ok)
+    return d_.fail(Status::out_of_memory, "out of memory checking a closing");
+  for (const Op& o : path) {
+    const Status st = trial_front_.apply(o, nullptr, d);
+    if (st == Status::out_of_memory) return d_.fail(st, "out of memory checking a closing");
+    if (st != Status::ok) return Status::ok;
+  }
+  trial_front_.touched().clear();
+  bool dup = true;
+  if (!trial_front_.has_face_on_three_sides(face_keys_, &dup))
+    return d_.fail(Status::out_of_memory, "out of memory checking a closing");
+  if (!dup) *rank = 0;
   return Status::ok;
 }
 
@@ -1173,6 +1425,7 @@ Status Weaver::weave_volume(uint32_t c) {
   // A later way may spend as many search states as the way kept aside did.
   int kept = -1;
   int rank = 0;
+  bool fill_tried = false;
   uint64_t kept_states = 0;
   state_cap_ = ~uint64_t(0);
   for (int t = 0;; ++t) {
@@ -1221,6 +1474,25 @@ Status Weaver::weave_volume(uint32_t c) {
         STC_TRY(restore_volume(c, h0));
         rank = kept;
         break;
+      }
+      if (kept < 0 && last && st == Status::weave_failed && !fill_tried) {
+        if (knobs().trace)
+          fprintf(stderr, "volume %u, way %d failed after %llu operations: %s\n", c + 1, t,
+                  (unsigned long long)(steps_ - s0), d_.message());
+        d_.clear();
+        STC_TRY(drop_volume(c, h0));
+        fill_tried = true;
+        const Status sf = grow_volume(c, kFillWay, steps_ + bound);
+        if (sf == Status::ok) {
+          rank = 0;
+          if (!front_.wedges().empty()) {
+            rank = 3;
+            if (closed_rank_ >= 0) rank = closed_rank_;
+            else if (opt_.resolve && trials_left_ > 0) STC_TRY(test_volume(nullptr, &rank));
+          }
+          break;
+        }
+        return sf;
       }
       if (kept < 0 && (last || st != Status::weave_failed)) return st;
       if (knobs().trace)
@@ -1282,6 +1554,11 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   // 1018); four times that, plus a margin for tiny volumes, ends the way.
   const size_t hex_cap = static_cast<size_t>(4.0 * (est_[c] + comp.count)) + 1024;
   const size_t hexes0 = out_.hex_nodes.size();
+  bool fill_pending = tu.fill_search;
+  bool filling = false;
+  partial_layerable_ = tu.fill_search && !getenv("STC_HO_NOLAYERABLE");
+  uint32_t fill_searches = kFillSearches;
+  const uint64_t way_steps0 = steps_;
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
@@ -1322,10 +1599,27 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       fprintf(stderr, "stuck: %zu front quads, %zu hexes\n", front_.num_front_quads(), out_.hex_nodes.size());
       return stuck_failure(c);
     }
-    if (!have && front_.num_front_quads() <= opt_.search_max_front && opt_.search_states &&
-        searches_left > 0) {
+    // kFillWay: the search once the hexes hold most of the volume, whatever the front's size,
+    // and from then on at every step while it shrinks the front (fill_searches bounds it).
+    bool filled = false;
+    static const double kFF = getenv("STC_HC_FILL") ? atof(getenv("STC_HC_FILL")) : kFillFraction;
+    static const uint64_t kFE = getenv("STC_HC_EVERY") ? uint64_t(atoi(getenv("STC_HC_EVERY"))) : kFillEvery;
+    if (fill_pending && (steps_ - way_steps0) % kFE == 0 && front_.num_front_quads() <= comp.count &&
+        hex_volume() >= kFF * comp.volume) {
+      fill_pending = false;
+      filling = true;
+      if (knobs().trace)
+        fprintf(stderr, "volume %u filled at %zu hexes, front %zu: search\n", c + 1,
+                out_.hex_nodes.size() - hexes0, front_.num_front_quads());
+    }
+    if (filling && fill_searches > 0) {
+      filled = true;
+      --fill_searches;
+    }
+    if ((!have || filled) && (filled || front_.num_front_quads() <= opt_.search_max_front) &&
+        opt_.search_states && (searches_left > 0 || filled)) {
       // A small stuck front: look ahead on copies, wedge-free first.
-      --searches_left;
+      if (!filled) --searches_left;
       bool found = false;
       STC_TRY(search_close(false, &found, true));
       bool partial = false;
@@ -1333,20 +1627,43 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       // (without wedges first); a small one gets the full search with wedges.
       const bool stepping = front_.num_front_quads() > kStepFront;
       if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
-      if (!found && !partial && opt_.allow_wedges) {
+      if (!found && !partial && opt_.allow_wedges &&
+          front_.num_front_quads() <= opt_.search_max_front) {
         STC_TRY(search_close(true, &found, true));
         if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
       }
+      if (!found && !partial && filled) {
+        bool progress = false;
+        STC_TRY(search_components(&progress));
+        if (progress) continue;
+      }
+      if (!found && !partial && filled && opt_.allow_wedges &&
+          front_.num_front_quads() <= opt_.search_max_front) {
+        if (knobs().trace) trace_front();
+        // The stuck front again from a layer of hexes on it: a fresh copy of the front, whose
+        // closings the mesh around the old one no longer refuses.
+        STC_TRY(search_close(true, &found, true, true));
+      }
       if (found || partial) {
         // A closing, or the way to the smallest front the search saw: search again from there.
-        if (partial) ++searches_left;
+        if (partial && !filled) ++searches_left;
         if (knobs().trace && partial)
           fprintf(stderr, "partial: %zu ops from front %zu\n", plan_.size(), front_.num_front_quads());
-        for (const Op& o : plan_) STC_TRY(step(o));
+        for (const Op& o : plan_) {
+          STC_TRY(step(o));
+          if (filled && knobs().dups && front_.debug_duplicate_face() >= 0)
+            fprintf(stderr, "duplicate face after %s at dart %u (fill search)\n", op_name(o.kind), o.dart);
+        }
         if (found && opt_.resolve && front_.num_front_quads() == 0)
           closed_rank_ = search_.best_rank;
         STC_TRY(refresh_touched());
         continue;
+      }
+      if (filled) {
+        filling = false;
+        if (knobs().trace)
+          fprintf(stderr, "fill search stuck at front %zu, %zu hexes\n", front_.num_front_quads(),
+                  out_.hex_nodes.size() - hexes0);
       }
     }
     if (!have && layers_left > 0 && front_.num_front_quads() > opt_.search_max_front &&
