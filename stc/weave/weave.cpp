@@ -1038,6 +1038,8 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy, bool layered) {
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
   lim.lazy = lazy;
+  static const float kFillWedgeCost = getenv("STC_HO_WC") ? float(atof(getenv("STC_HO_WC"))) : 12;
+  if (partial_layerable_) lim.wedge_cost = kFillWedgeCost;
   lim.root_layer = layered;
   lim.frozen = search_frozen_;
   lim.partial_layerable = partial_layerable_;
@@ -1484,6 +1486,18 @@ Status Weaver::weave_volume(uint32_t c) {
         fill_tried = true;
         const Status sf = grow_volume(c, kFillWay, steps_ + bound);
         if (sf == Status::ok) {
+          // Its closing is checked here, so that one the searches got wrong fails as the way
+          // it is (weave_failed) rather than as an invalid result.
+          STC_TRY(extract_volume(front_, out_));
+          Diag dc;
+          Status sc = front_.wedges().empty() ? build_dual(trial_, dc) : build_wedge_dual(trial_, dc);
+          if (sc == Status::ok)
+            sc = front_.wedges().empty() ? check_stc(trial_, kCheckStrict, dc) : check_wedge_state(trial_, dc);
+          if (sc == Status::out_of_memory) return d_.fail(sc, "out of memory: %s", dc.message());
+          if (sc != Status::ok)
+            return d_.fail(Status::weave_failed, "volume %u: the closing of the fill way is invalid: %s",
+                           c + 1, dc.message());
+          rep_.fill_volumes++;
           rank = 0;
           if (!front_.wedges().empty()) {
             rank = 3;
@@ -1556,6 +1570,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   const size_t hexes0 = out_.hex_nodes.size();
   bool fill_pending = tu.fill_search;
   bool filling = false;
+  static const bool layer_first = getenv("STC_HO_LAYERFIRST") != nullptr;
   partial_layerable_ = tu.fill_search && !getenv("STC_HO_NOLAYERABLE");
   uint32_t fill_searches = kFillSearches;
   const uint64_t way_steps0 = steps_;
@@ -1604,7 +1619,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     bool filled = false;
     static const double kFF = getenv("STC_HC_FILL") ? atof(getenv("STC_HC_FILL")) : kFillFraction;
     static const uint64_t kFE = getenv("STC_HC_EVERY") ? uint64_t(atoi(getenv("STC_HC_EVERY"))) : kFillEvery;
-    if (fill_pending && (steps_ - way_steps0) % kFE == 0 && front_.num_front_quads() <= comp.count &&
+    if (fill_pending && (steps_ - way_steps0) % kFE == 0 && front_.num_front_quads() <= growth_cap &&
         hex_volume() >= kFF * comp.volume) {
       fill_pending = false;
       filling = true;
@@ -1631,6 +1646,12 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
           front_.num_front_quads() <= opt_.search_max_front) {
         STC_TRY(search_close(true, &found, true));
         if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
+      }
+      if (!found && !partial && filled && opt_.allow_wedges && layer_first &&
+          front_.num_front_quads() <= opt_.search_max_front &&
+          front_.check(Op{OpKind::layer, kNoDart}).refusal == Refusal::ok) {
+        STC_TRY(search_close(true, &found, true, true));
+        if (knobs().trace) fprintf(stderr, "layered search first: %s\n", found ? "closed" : "no");
       }
       if (!found && !partial && filled) {
         bool progress = false;

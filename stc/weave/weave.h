@@ -92,6 +92,8 @@ struct WeaveReport {
   // Per volume, the kind of closing kept: 0 no wedge, 1 wedges resolving without a surface
   // change, 2 wedges resolving with one, 3 wedges that did not resolve (or not tested).
   size_t closing_kinds[4] = {};
+  // Volumes closed by the fill way, the way tried after the others failed (weave.cpp, kFillWay).
+  size_t fill_volumes = 0;
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };

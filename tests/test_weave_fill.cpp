@@ -1,0 +1,66 @@
+// The fill way (issue 4): bentrod_coarse, which none of the three usual ways closes, is closed by
+// the fourth (the search at every step once the hexes fill the volume, one front component at
+// a time) into a validated STC with wedges, the same twice; a box never reaches that way.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <string>
+
+#include "stc/check/check.h"
+#include "stc/io/surface_io.h"
+#include "stc/weave/weave.h"
+#include "stc/wedge/wedge.h"
+#include "support/weave_surfaces.h"
+#include "support/wedge_fixtures.h"
+
+using namespace stc;
+using namespace stc::wedgetest;
+
+namespace {
+
+const std::string kGmsh = STC_SHARED_DIR "/surfaces/gmsh/";
+
+}  // namespace
+
+TEST_CASE("fill way: bentrod_coarse closes into a validated STC with wedges, deterministically") {
+  Mesh m;
+  Diag d;
+  if (read_obj((kGmsh + "bentrod_coarse.obj").c_str(), m, d) != Status::ok) {
+    MESSAGE("../shared/surfaces/gmsh/bentrod_coarse.obj not found: skipped");
+    return;
+  }
+  WeaveOptions o;  // no closing trials: the first closing
+  Stc a, b;
+  WeaveReport ra, rb;
+  REQUIRE_OK(weave(m, o, a, ra, d));
+  CHECK(ra.fill_volumes == 1);
+  CHECK(ra.volumes == 1);
+  CHECK(ra.wedges > 0);  // its wedges do not resolve yet (what is left of issue 4)
+  CHECK(ra.wedges == ra.wedge_records.size());
+  // The weave checked it (check_result); checked again here, and its wedges found.
+  REQUIRE_OK(check_wedge_state(a, d));
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(a, ws, d));
+  CHECK(ws.size() == ra.wedges);
+  // Every input quad is the side of a hex.
+  for (QuadId q : a.quad_nodes.ids()) CHECK(a.quad_link[q].valid());
+  REQUIRE_OK(weave(m, o, b, rb, d));
+  REQUIRE(a.hex_nodes.size() == b.hex_nodes.size());
+  REQUIRE(a.node_xyz.size() == b.node_xyz.size());
+  CHECK(memcmp(a.hex_nodes.data(), b.hex_nodes.data(), a.hex_nodes.size() * sizeof(Hex8)) == 0);
+  CHECK(memcmp(a.node_xyz.data(), b.node_xyz.data(), a.node_xyz.size() * sizeof(Vec3)) == 0);
+}
+
+TEST_CASE("fill way: a box is woven by the first way into its grid") {
+  Mesh m;
+  weave_test::make_box_surface(3, 4, 5, m);
+  WeaveOptions o;
+  Stc s;
+  WeaveReport r;
+  Diag d;
+  REQUIRE_OK(weave(m, o, s, r, d));
+  CHECK(r.fill_volumes == 0);
+  CHECK(r.wedges == 0);
+  CHECK(s.hex_nodes.size() == 3 * 4 * 5);
+  REQUIRE_OK(check_stc(s, kCheckStrict, d));
+}
