@@ -177,19 +177,26 @@ struct Tuning {
 };
 constexpr Tuning kTunings[] = {{4, 0, 0}, {0, 1, 1}, {0, 0, 1}};
 constexpr int kNumTunings = sizeof kTunings / sizeof kTunings[0];
-// The way tried when all of those fail (so every volume they close is woven as before): the
-// plain greedy, which hands its front to the search (stepping to the smallest front the search
-// reaches, as for a stuck front) once its hexes hold kFillFraction of the enclosed volume. There
-// the fronts have met in space: the greedy's next placements are mostly inverted at once
-// (bentrod_coarse: a third of the placements up to 238 hexes, 26 of 43 of the next ones, at
-// 281 hexes and a front of 190 quads) and the front grows again; the search, which does not
-// grow the front without need, closes it instead.
+// The fill way, tried when all of those fail (so every volume they close is woven as before):
+// the plain greedy until its hexes hold kFillFraction of the enclosed volume (measured while the
+// front is below the growth cap), then the search at every step (kFillSearches at most), each
+// time stepping to the smallest front it reaches. There the fronts have met in space: the
+// greedy's next placements are mostly inverted at once (bentrod_coarse: 26 of 43 placements at
+// 238-289 hexes) and its front grows again; the search shrinks it instead (bentrod_coarse
+// 188 -> 18 quads). The small fronts it leaves fall apart into closed components of a few quads
+// that the search of the whole front does not close within its budget (the product of their
+// states); each is then searched alone, the others frozen. In that way's searches: partial
+// states are sized by front quads plus kVal2Weight per valence-2 node, states holding a dead
+// pair (dead_pair) are not expanded (without both, components of two or three quads were left
+// that close only by putting a face on a third hex side, or not at all), and wedges cost
+// kFillWedgeCost hexes (bentrod_coarse: 4 -> 15 wedges, 12 -> 8, 24 -> 6, 48: no closing).
 constexpr Tuning kFillWay = {4, 0, 0, true};
 constexpr double kFillFraction = 0.9;
 // Steps between two measures of the hexes' volume in that way (a pass over the way's hexes).
 constexpr uint64_t kFillEvery = 32;
 // Searches the fill way may run after the fill (each within the search's state budget).
 constexpr uint32_t kFillSearches = 64;
+constexpr float kFillWedgeCost = 12;
 
 // Inlined: evaluate calls it a few times per dart, and most calls end at the first test.
 __attribute__((always_inline)) inline void consider(const Front& f, OpKind k, uint32_t dart,
@@ -321,7 +328,9 @@ bool dead_pair(const Front& f) {
   }
   return false;
 }
-static const size_t kVal2Weight = getenv("STC_HO_V2W") ? size_t(atoi(getenv("STC_HO_V2W"))) : 4;
+// The fill way's partial states are sized by their front quads plus this many per node of
+// valence 2 (such fronts split into tiny components that close only with wedges, or not).
+constexpr size_t kVal2Weight = 4;
 
 class FrontSearch {
  public:
@@ -341,9 +350,9 @@ class FrontSearch {
     // other components of a front whose one component is searched alone. A state whose front
     // holds only those is a closing.
     const Vec<uint8_t>* frozen = nullptr;
-    // run_lazy's best partial state must take a layer (no front node of valence 2): a search
-    // from a layer on it may close it when the search from it cannot.
-    bool partial_layerable = false;
+    // run_lazy's best partial state is the smallest by front quads plus kVal2Weight per node
+    // of valence 2 (not by front quads alone).
+    bool partial_val2 = false;
     // States with a dead pair (dead_pair) are not expanded.
     bool prune_dead = false;
     // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
@@ -396,7 +405,7 @@ class FrontSearch {
     best_partial = kNone;
     const auto partial_size = [&](const Front& f) {
       size_t n = f.num_front_quads();
-      if (lim.partial_layerable) n += kVal2Weight * valence2_nodes(f);
+      if (lim.partial_val2) n += kVal2Weight * valence2_nodes(f);
       return n;
     };
     size_t best_front = partial_size(root_);
@@ -752,7 +761,7 @@ class Weaver {
   Vec<uint8_t> frozen_mask_;
   Vec<uint64_t> face_keys_;
   const Vec<uint8_t>* search_frozen_ = nullptr;  // search_close: quads no operation may touch
-  bool partial_layerable_ = false;               // search_close: Limits::partial_layerable
+  bool fill_way_ = false;  // the way being grown is kFillWay (its searches' limits differ)
   // The best closing of the volume among the ways tried so far, while a later way may do better.
   Front saved_front_;
   Vec<Hex8> saved_hexes_;
@@ -1038,12 +1047,11 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy, bool layered) {
   lim.max_front = static_cast<uint32_t>(front_.num_front_quads()) * 2 + 16;
   lim.wedges = wedges;
   lim.lazy = lazy;
-  static const float kFillWedgeCost = getenv("STC_HO_WC") ? float(atof(getenv("STC_HO_WC"))) : 12;
-  if (partial_layerable_) lim.wedge_cost = kFillWedgeCost;
+  if (fill_way_) lim.wedge_cost = kFillWedgeCost;
   lim.root_layer = layered;
   lim.frozen = search_frozen_;
-  lim.partial_layerable = partial_layerable_;
-  lim.prune_dead = partial_layerable_ && !getenv("STC_HO_NOPRUNE");
+  lim.partial_val2 = fill_way_;
+  lim.prune_dead = fill_way_;
   if (layered) lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
   size_t expanded = 0;
   lim.deadline = deadline_;
@@ -1570,8 +1578,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   const size_t hexes0 = out_.hex_nodes.size();
   bool fill_pending = tu.fill_search;
   bool filling = false;
-  static const bool layer_first = getenv("STC_HO_LAYERFIRST") != nullptr;
-  partial_layerable_ = tu.fill_search && !getenv("STC_HO_NOLAYERABLE");
+  fill_way_ = tu.fill_search;
   uint32_t fill_searches = kFillSearches;
   const uint64_t way_steps0 = steps_;
   while (front_.num_front_quads() > 0) {
@@ -1617,10 +1624,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     // kFillWay: the search once the hexes hold most of the volume, whatever the front's size,
     // and from then on at every step while it shrinks the front (fill_searches bounds it).
     bool filled = false;
-    static const double kFF = getenv("STC_HC_FILL") ? atof(getenv("STC_HC_FILL")) : kFillFraction;
-    static const uint64_t kFE = getenv("STC_HC_EVERY") ? uint64_t(atoi(getenv("STC_HC_EVERY"))) : kFillEvery;
-    if (fill_pending && (steps_ - way_steps0) % kFE == 0 && front_.num_front_quads() <= growth_cap &&
-        hex_volume() >= kFF * comp.volume) {
+    if (fill_pending && (steps_ - way_steps0) % kFillEvery == 0 && front_.num_front_quads() <= growth_cap &&
+        hex_volume() >= kFillFraction * comp.volume) {
       fill_pending = false;
       filling = true;
       if (knobs().trace)
@@ -1647,23 +1652,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         STC_TRY(search_close(true, &found, true));
         if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
       }
-      if (!found && !partial && filled && opt_.allow_wedges && layer_first &&
-          front_.num_front_quads() <= opt_.search_max_front &&
-          front_.check(Op{OpKind::layer, kNoDart}).refusal == Refusal::ok) {
-        STC_TRY(search_close(true, &found, true, true));
-        if (knobs().trace) fprintf(stderr, "layered search first: %s\n", found ? "closed" : "no");
-      }
       if (!found && !partial && filled) {
         bool progress = false;
         STC_TRY(search_components(&progress));
         if (progress) continue;
-      }
-      if (!found && !partial && filled && opt_.allow_wedges &&
-          front_.num_front_quads() <= opt_.search_max_front) {
-        if (knobs().trace) trace_front();
-        // The stuck front again from a layer of hexes on it: a fresh copy of the front, whose
-        // closings the mesh around the old one no longer refuses.
-        STC_TRY(search_close(true, &found, true, true));
       }
       if (found || partial) {
         // A closing, or the way to the smallest front the search saw: search again from there.
@@ -1682,6 +1674,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       }
       if (filled) {
         filling = false;
+        if (knobs().trace) trace_front();
         if (knobs().trace)
           fprintf(stderr, "fill search stuck at front %zu, %zu hexes\n", front_.num_front_quads(),
                   out_.hex_nodes.size() - hexes0);
