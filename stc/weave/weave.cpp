@@ -675,11 +675,11 @@ class Weaver {
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
   double hex_volume() const;
-  Status search_close(bool wedges, bool* found, bool lazy = false, bool layered = false);
+  Status search_close(bool wedges, bool* found, bool lazy = false);
   void trace_front() const;
   // Labels the live front quads by connected component (comp_label_, kNone for dead slots);
-  // returns the number of components.
-  uint32_t label_components();
+  // *comps is the number of components.
+  Status label_components(uint32_t* comps);
   // The fill way's search of one component at a time; *progress when a closing of a component
   // or a smaller one was applied.
   Status search_components(bool* progress);
@@ -972,14 +972,16 @@ Status Weaver::stuck_failure(uint32_t c) {
                  c + 1, front_.num_front_quads(), out_.hex_nodes.size(), buf);
 }
 
-uint32_t Weaver::label_components() {
+Status Weaver::label_components(uint32_t* ncomps) {
+  const auto oom = [this] { return d_.fail(Status::out_of_memory, "out of memory"); };
   const uint32_t n = static_cast<uint32_t>(front_.num_quad_slots());
-  if (!comp_label_.assign(n, kNone)) return 0;
+  *ncomps = 0;
+  if (!comp_label_.assign(n, kNone)) return oom();
   uint32_t comps = 0;
   for (uint32_t q0 = 0; q0 < n; ++q0) {
     if (!front_.quad_alive(q0) || comp_label_[q0] != kNone) continue;
     comp_queue_.clear();
-    if (!comp_queue_.push_back(q0)) return 0;
+    if (!comp_queue_.push_back(q0)) return oom();
     comp_label_[q0] = comps;
     for (size_t h = 0; h < comp_queue_.size(); ++h) {
       const FrontQuad& f = front_.quad(comp_queue_[h]);
@@ -987,18 +989,20 @@ uint32_t Weaver::label_components() {
         const uint32_t t = f.twin[i] >> 2;
         if (t < n && comp_label_[t] == kNone) {
           comp_label_[t] = comps;
-          if (!comp_queue_.push_back(t)) return 0;
+          if (!comp_queue_.push_back(t)) return oom();
         }
       }
     }
     ++comps;
   }
-  return comps;
+  *ncomps = comps;
+  return Status::ok;
 }
 
 Status Weaver::search_components(bool* progress) {
   *progress = false;
-  const uint32_t comps = label_components();
+  uint32_t comps = 0;
+  STC_TRY(label_components(&comps));
   if (comps < 2) return Status::ok;
   const uint32_t n = static_cast<uint32_t>(front_.num_quad_slots());
   for (uint32_t k = 0; k < comps && !*progress; ++k) {
@@ -1013,7 +1017,7 @@ Status Weaver::search_components(bool* progress) {
     bool found = false, partial = false;
     Status st = search_close(false, &found, true);
     if (found && search_.best_rank > 0) found = false;
-    if (st == Status::ok && !found && opt_.allow_wedges) {
+    if (st == Status::ok && !found && opt_.allow_wedges && size <= opt_.search_max_front) {
       st = search_close(true, &found, true);
       if (found && search_.best_rank > 0) found = false;
     }
@@ -1035,7 +1039,7 @@ Status Weaver::search_components(bool* progress) {
   return Status::ok;
 }
 
-Status Weaver::search_close(bool wedges, bool* found, bool lazy, bool layered) {
+Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   FrontSearch::Limits lim;
   // The wedge-free pass gets a tenth of the budget: it rarely closes an irregular front that
   // the greedy left, and the pass with wedges usually closes it within a few hundred states.
@@ -1048,11 +1052,9 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy, bool layered) {
   lim.wedges = wedges;
   lim.lazy = lazy;
   if (fill_way_) lim.wedge_cost = kFillWedgeCost;
-  lim.root_layer = layered;
   lim.frozen = search_frozen_;
   lim.partial_val2 = fill_way_;
   lim.prune_dead = fill_way_;
-  if (layered) lim.max_front += static_cast<uint32_t>(front_.num_front_quads());
   size_t expanded = 0;
   lim.deadline = deadline_;
   search_.judge = ClosingJudge{};
@@ -1506,6 +1508,10 @@ Status Weaver::weave_volume(uint32_t c) {
             return d_.fail(Status::weave_failed, "volume %u: the closing of the fill way is invalid: %s",
                            c + 1, dc.message());
           rep_.fill_volumes++;
+          if (knobs().trace)
+            fprintf(stderr, "volume %u closed by the fill way: %zu hexes, %zu wedges, %llu operations\n",
+                    c + 1, out_.hex_nodes.size() - h0, front_.wedges().size(),
+                    (unsigned long long)(steps_ - s0));
           rank = 0;
           if (!front_.wedges().empty()) {
             rank = 3;
