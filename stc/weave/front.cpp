@@ -1742,23 +1742,19 @@ int Front::debug_duplicate_face() const {
   return -1;
 }
 
-bool Front::has_face_on_three_sides(Vec<uint64_t>& key, bool* answer) const {
+bool Front::has_face_on_three_sides(Vec<unsigned __int128>& key, bool* answer) const {
   *answer = false;
-  const size_t nh = hex_corners_.size();
-  if (!key.resize(2 * 6 * nh)) return false;
-  for (size_t a = 0; a < 6 * nh; ++a) {
+  const size_t nf = 6 * hex_corners_.size();
+  if (!key.resize(nf)) return false;
+  for (size_t a = 0; a < nf; ++a) {
     uint32_t x[4];
     for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]).idx();
     std::sort(x, x + 4);
-    key[2 * a] = uint64_t(x[0]) << 32 | x[1];
-    key[2 * a + 1] = uint64_t(x[2]) << 32 | x[3];
+    key[a] = (unsigned __int128)(uint64_t(x[0]) << 32 | x[1]) << 64 | (uint64_t(x[2]) << 32 | x[3]);
   }
-  // Sort the pairs as 128-bit keys (an index array would need a second scratch).
-  struct P { uint64_t hi, lo; };
-  P* p = reinterpret_cast<P*>(key.data());
-  std::sort(p, p + 6 * nh, [](const P& u, const P& v) { return u.hi != v.hi ? u.hi < v.hi : u.lo < v.lo; });
-  for (size_t a = 0; a + 2 < 6 * nh; ++a)
-    if (p[a].hi == p[a + 2].hi && p[a].lo == p[a + 2].lo) {
+  std::sort(key.begin(), key.end());
+  for (size_t a = 0; a + 2 < nf; ++a)
+    if (key[a] == key[a + 2]) {
       *answer = true;
       break;
     }

@@ -270,7 +270,7 @@ class Front {
   // Whether a face (node set, merges resolved) is on three or more sides of this front's hexes:
   // debug_duplicate_face's answer by sorting (O(h log h)), for checking a search's closings.
   // scratch is resized; false (no answer) when it cannot be.
-  bool has_face_on_three_sides(Vec<uint64_t>& scratch, bool* answer) const;
+  bool has_face_on_three_sides(Vec<unsigned __int128>& scratch, bool* answer) const;
 
   // Structural self-check of the front (twins, corners, edge records, orientation): for tests
   // and STC_VALIDATE_EACH_STEP. Returns weave_failed naming the broken fact.

@@ -759,7 +759,7 @@ class Weaver {
   Vec<Op> first_plan_;      // search_close: the closing of the first search, while searching again
   Vec<uint32_t> comp_label_, comp_queue_;
   Vec<uint8_t> frozen_mask_;
-  Vec<uint64_t> face_keys_;
+  Vec<unsigned __int128> face_keys_;
   const Vec<uint8_t>* search_frozen_ = nullptr;  // search_close: quads no operation may touch
   bool fill_way_ = false;  // the way being grown is kFillWay (its searches' limits differ)
   // The best closing of the volume among the ways tried so far, while a later way may do better.
