@@ -197,6 +197,11 @@ constexpr uint64_t kFillEvery = 32;
 // Searches the fill way may run after the fill (each within the search's state budget).
 constexpr uint32_t kFillSearches = 64;
 constexpr float kFillWedgeCost = 12;
+// Fronts larger than this when the volume is filled are not searched (each state replays its
+// path on a copy of the whole front): bentrod_fine, filled with a front of 2772 quads, took
+// 121 s for the first search and 14 more shrinking it to 462 quads in 6 minutes, no closer to
+// a closing. The fronts that close were 188-446 quads at the fill.
+constexpr size_t kFillMaxFront = 1024;
 
 // Inlined: evaluate calls it a few times per dart, and most calls end at the first test.
 __attribute__((always_inline)) inline void consider(const Front& f, OpKind k, uint32_t dart,
@@ -1630,7 +1635,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     // kFillWay: the search once the hexes hold most of the volume, whatever the front's size,
     // and from then on at every step while it shrinks the front (fill_searches bounds it).
     bool filled = false;
-    if (fill_pending && (steps_ - way_steps0) % kFillEvery == 0 && front_.num_front_quads() <= growth_cap &&
+    if (fill_pending && (steps_ - way_steps0) % kFillEvery == 0 &&
+        front_.num_front_quads() <= growth_cap && front_.num_front_quads() <= kFillMaxFront &&
         hex_volume() >= kFillFraction * comp.volume) {
       fill_pending = false;
       filling = true;
