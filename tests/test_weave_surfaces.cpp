@@ -163,12 +163,12 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
   survey(files, "gmsh", 20.0);
 }
 
-// bentrod_coarse does not close yet (issue 4): its fronts leave the volume (at 800 hexes, half
-// of the front's corners lie outside the surface's bounding box). Each way now ends at its
-// bound on hexes, four times the volume's estimate and surface quads (3372), so the weave
-// fails by its own operation-counted bounds within seconds of CPU instead of running into the
-// caller's time limit (before: the last way went on towards 137000 operations).
-TEST_CASE("bentrod_coarse fails by the weave's bound on hexes, not by the time limit") {
+// bentrod_coarse: the three usual ways do not close it (their fronts leave the volume: at 800
+// hexes half of the front's corners lie outside the surface's bounding box). Each ends at its
+// bound on hexes, four times the volume's estimate and surface quads (3372), within seconds of
+// CPU instead of running into the caller's time limit (before: the last way went on towards
+// 137000 operations); the fill way then closes it (issue 4), still within the guard.
+TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, and the fill way closes it") {
   const std::string path = STC_SHARED_DIR "/surfaces/gmsh/bentrod_coarse.obj";
   stc::Mesh m;
   stc::Diag d;
@@ -181,15 +181,15 @@ TEST_CASE("bentrod_coarse fails by the weave's bound on hexes, not by the time l
   return;
 #endif
   stc::WeaveOptions opt;
-  opt.max_seconds = 300;  // a guard only: the bound on hexes ends the weave long before
+  opt.max_seconds = 300;  // a guard only: the bounds on hexes end the three ways long before
   stc::Stc s;
   stc::WeaveReport rep;
   const stc::Status st = stc::weave(m, opt, s, rep, d);
   const std::string msg = d.message();
   MESSAGE(std::string(stc::status_name(st)) << ": " << msg);
-  CHECK(st == stc::Status::weave_failed);
-  CHECK_MESSAGE(msg.find("no closing within 3372 hexes") != std::string::npos, msg);
-  CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves the output empty
+  CHECK(st == stc::Status::ok);  // not limit_exceeded
+  CHECK(rep.fill_volumes == 1);
+  CHECK(s.hex_nodes.size() == rep.hexes);
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {
