@@ -1022,7 +1022,9 @@ Status Weaver::search_components(bool* progress) {
     bool found = false, partial = false;
     Status st = search_close(false, &found, true);
     if (found && search_.best_rank > 0) found = false;
-    if (st == Status::ok && !found && opt_.allow_wedges && size <= opt_.search_max_front) {
+    // With wedges whatever its size: on sphere_fine only the search with wedges shrank a
+    // component of 180 quads (without them the fill way stopped there and failed).
+    if (st == Status::ok && !found && opt_.allow_wedges) {
       st = search_close(true, &found, true);
       if (found && search_.best_rank > 0) found = false;
     }
