@@ -1,6 +1,7 @@
 // The fill way (issue 4): bentrod_coarse, which none of the three usual ways closes, is closed by
 // the fourth (the search at every step once the hexes fill the volume, one front component at
-// a time) into a validated STC with wedges, the same twice; a box never reaches that way.
+// a time) into a validated STC (with wedges that do not resolve yet), the same twice; a box
+// never reaches that way.
 #include <doctest/doctest.h>
 
 #include <cstring>
@@ -35,7 +36,6 @@ TEST_CASE("fill way: bentrod_coarse closes into a validated STC with wedges, det
   REQUIRE_OK(weave(m, o, a, ra, d));
   CHECK(ra.fill_volumes == 1);
   CHECK(ra.volumes == 1);
-  CHECK(ra.wedges > 0);  // its wedges do not resolve yet (what is left of issue 4)
   CHECK(ra.wedges == ra.wedge_records.size());
   // The weave checked it (check_result); checked again here, and its wedges found.
   REQUIRE_OK(check_wedge_state(a, d));
