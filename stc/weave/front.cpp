@@ -3,6 +3,8 @@
 // walk, an edge list walk; nothing rescans the front.
 #include "stc/weave/front.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1738,6 +1740,25 @@ int Front::debug_duplicate_face() const {
     if (same >= 3) return int(a);
   }
   return -1;
+}
+
+bool Front::has_face_on_three_sides(Vec<unsigned __int128>& key, bool* answer) const {
+  *answer = false;
+  const size_t nf = 6 * hex_corners_.size();
+  if (!key.resize(nf)) return false;
+  for (size_t a = 0; a < nf; ++a) {
+    uint32_t x[4];
+    for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]).idx();
+    std::sort(x, x + 4);
+    key[a] = (unsigned __int128)(uint64_t(x[0]) << 32 | x[1]) << 64 | (uint64_t(x[2]) << 32 | x[3]);
+  }
+  std::sort(key.begin(), key.end());
+  for (size_t a = 0; a + 2 < nf; ++a)
+    if (key[a] == key[a + 2]) {
+      *answer = true;
+      break;
+    }
+  return true;
 }
 
 // ---- canonical hash -----------------------------------------------------------------------
