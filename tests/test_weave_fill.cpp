@@ -30,6 +30,12 @@ TEST_CASE("fill way: bentrod_coarse closes into a validated STC with wedges, det
     MESSAGE("../shared/surfaces/gmsh/bentrod_coarse.obj not found: skipped");
     return;
   }
+#ifndef NDEBUG
+  // About 12 s of Release CPU per weave, ~50x that unoptimised: the sanitizer run would spend
+  // 20 minutes here, so the fill way is woven by the Release suite only (as the gmsh survey).
+  MESSAGE("debug build: the fill way on bentrod_coarse is woven by the Release suite only");
+  return;
+#endif
   WeaveOptions o;  // no closing trials: the first closing
   Stc a, b;
   WeaveReport ra, rb;
