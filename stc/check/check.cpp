@@ -107,54 +107,6 @@ inline uint32_t uf_find(uint32_t* p, uint32_t x) {
 
 // ---- primal -----------------------------------------------------------------------------
 
-// The hex corners at each node: row v lists 8 * h + c for every live hex h whose corner c is
-// v, in hex order (a counting sort: linear). Node ids were range-checked by check_links.
-struct NodeCorners {
-  Vec<uint32_t> start, items;
-  explicit NodeCorners(Alloc& a) : start(a), items(a) {}
-};
-
-Status node_corners(const Stc& s, NodeCorners& nc, Diag& d) {
-  const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
-  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
-  if (!nc.start.assign(size_t(nn) + 1, 0u))
-    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
-  size_t n = 0;
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (int c = 0; c < 8; ++c) ++nc.start[s.hex_nodes[HexId(h)].n[c].idx() + 1];
-    n += 8;
-  }
-  for (uint32_t v = 0; v < nn; ++v) nc.start[v + 1] += nc.start[v];
-  if (!nc.items.resize(n))
-    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (uint32_t c = 0; c < 8; ++c) nc.items[nc.start[s.hex_nodes[HexId(h)].n[c].idx()]++] = h * 8 + c;
-  }
-  for (uint32_t v = nn; v > 0; --v) nc.start[v] = nc.start[v - 1];
-  nc.start[0] = 0;
-  return Status::ok;
-}
-
-// The three faces at each hex corner and the corner's position in each.
-struct CornerFaces {
-  uint8_t face[8][3], pos[8][3];
-  CornerFaces() {
-    uint8_t n[8] = {};
-    for (uint8_t f = 0; f < 6; ++f)
-      for (uint8_t k = 0; k < 4; ++k) {
-        const uint8_t c = hex::kFaceCorners[f][k];
-        face[c][n[c]] = f;
-        pos[c][n[c]++] = k;
-      }
-  }
-};
-const CornerFaces& corner_faces() {
-  static const CornerFaces t;
-  return t;
-}
-
 template <class T, class Less>
 void sort_small(T* b, T* e, Less less) {
   if (e - b > 32) {
@@ -171,9 +123,9 @@ void sort_small(T* b, T* e, Less less) {
 
 
 // face-digon (strict): faces (interior ones once) keyed by each corner and its two neighbours;
-// equal keys of distinct faces are a digon. Gathered in check_corners_and_faces's walk over
-// each node's hex corners (one pass over the corners instead of two), and reported by
-// check_stc in the order of the invariants, after the dual's checks.
+// equal keys of distinct faces are a digon. Gathered node by node with the face keys of
+// check_corners_and_faces, and reported by check_stc in the order of the invariants, after the
+// dual's checks.
 struct DigonKey {
   uint32_t a, b, hf;
 };
@@ -183,7 +135,7 @@ struct Digons {
   DigonKey x{}, y{};
 };
 
-Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& nc, Diag& d,
+Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
                                Digons& dg) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
@@ -254,8 +206,8 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
       if (!s.quad_link[QuadId(q)].valid())
         return broken(d, "quad-linked", "surface quad %u is on no hex", q + 1);
   // face-in-two-hexes: the sides in the order of their sorted node sets (then half-face), node
-  // by node: each side is taken at its smallest node, from that node's hex corners (the side's
-  // first corner on it), and each node's few sides are sorted in place. Linear, no big array.
+  // by node: each side is taken at its smallest node, and each node's few sides are sorted in
+  // place. Linear.
   struct Key {
     uint32_t n[4];
     uint32_t hf;
@@ -274,60 +226,115 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
     if (x.b != y.b) return x.b < y.b;
     return x.hf < y.hf;
   };
-  const CornerFaces& cf = corner_faces();
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
-  Vec<Key> keys(s.alloc());
-  Vec<DigonKey> dkeys(s.alloc());
+  const Hex8* hxs = s.hex_nodes.data();
+  const Link* link = s.link.data();
   // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
   // node.
   bool digons = strict;
+  // The sides bucketed by node (counting sorts, in hex order): `sides` by each side's smallest
+  // node, `corners` (strict) each face (interior ones once) at each of its four nodes. These are
+  // the keys the node's hex corners give, gathered from the 6 sides of each hex rather than
+  // from the 3 sides at each of its 8 corners.
+  Vec<uint32_t> side_start(s.alloc()), side_items(s.alloc());
+  Vec<uint32_t> corner_start(s.alloc()), corner_items(s.alloc());
+  if (!side_start.assign(size_t(nn) + 1, 0u) || !side_items.resize(size_t(nh) * 6))
+    return d.fail(Status::out_of_memory, "out of memory checking faces");
+  if (digons && !corner_start.assign(size_t(nn) + 1, 0u)) {
+    dg.out_of_memory = true;
+    digons = false;
+  }
+  const auto smallest = [](const uint32_t* n) {
+    const uint32_t a = n[0] < n[1] ? n[0] : n[1], b = n[2] < n[3] ? n[2] : n[3];
+    return a < b ? a : b;
+  };
+  const auto canonical = [link](uint32_t hf) {
+    const Link l = link[hf];
+    return !(l.is_half_face() && l.half_face().idx() < hf);
+  };
+  {
+    uint32_t* sc = side_start.data() + 1;
+    uint32_t* cc = digons ? corner_start.data() + 1 : nullptr;
+    for (uint32_t h = 0; h < nh; ++h) {
+      if (!alive(s, h)) continue;
+      for (uint32_t f = 0; f < 6; ++f) {
+        uint32_t n[4];
+        for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
+        ++sc[smallest(n)];
+        if (cc && canonical(h * 6 + f))
+          for (int i = 0; i < 4; ++i) ++cc[n[i]];
+      }
+    }
+  }
+  for (uint32_t v = 0; v < nn; ++v) side_start[v + 1] += side_start[v];
+  if (digons) {
+    for (uint32_t v = 0; v < nn; ++v) corner_start[v + 1] += corner_start[v];
+    if (!corner_items.resize(corner_start[nn])) {
+      dg.out_of_memory = true;
+      digons = false;
+      corner_start.reset();
+    }
+  }
+  {
+    // Placed through start[v] (bucket v - 1's end), which ends as bucket v's start.
+    uint32_t* sc = side_start.data();
+    uint32_t* si = side_items.data();
+    uint32_t* cc = digons ? corner_start.data() : nullptr;
+    uint32_t* ci = corner_items.data();
+    for (uint32_t h = 0; h < nh; ++h) {
+      if (!alive(s, h)) continue;
+      for (uint32_t f = 0; f < 6; ++f) {
+        uint32_t n[4];
+        for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
+        si[sc[smallest(n)]++] = h * 6 + f;
+        if (cc && canonical(h * 6 + f))
+          for (int i = 0; i < 4; ++i) ci[cc[n[i]]++] = h * 6 + f;
+      }
+    }
+    for (uint32_t v = nn; v > 0; --v) sc[v] = sc[v - 1];
+    sc[0] = 0;
+    if (cc) {
+      for (uint32_t v = nn; v > 0; --v) cc[v] = cc[v - 1];
+      cc[0] = 0;
+    }
+  }
+  Vec<Key> keys(s.alloc());
+  Vec<DigonKey> dkeys(s.alloc());
   for (uint32_t v = 0; v < nn; ++v) {
     keys.clear();
     dkeys.clear();
-    for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
-      const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
-      const Hex8& hx = s.hex_nodes[HexId(h)];
-      for (int t = 0; t < 3 && digons; ++t) {
-        const uint32_t f = cf.face[c][t], k = cf.pos[c][t];
-        const HalfFaceId hf = half_face(HexId(h), f);
-        const Link l = s.link[hf];
-        if (l.is_half_face() && l.half_face() < hf) continue;
-        const uint8_t* fc = hex::kFaceCorners[f];
-        uint32_t a = hx.n[fc[(k + 1) & 3]].idx();
-        uint32_t b = hx.n[fc[(k + 3) & 3]].idx();
-        if (b < a) std::swap(a, b);
-        if (!dkeys.push_back(DigonKey{a, b, hf.idx()})) {
-          dg.out_of_memory = true;
-          digons = false;
+    for (uint32_t it = side_start[v]; it < side_start[v + 1]; ++it) {
+      const uint32_t hf = side_items[it];
+      const uint8_t* fc = hex::kFaceCorners[hf % 6];
+      const Hex8& hx = hxs[hf / 6];
+      Key k;
+      for (int i = 0; i < 4; ++i) k.n[i] = hx.n[fc[i]].idx();
+      // Sorting network of four.
+      const auto cs = [&](int i, int j) {
+        if (k.n[j] < k.n[i]) {
+          const uint32_t x = k.n[i];
+          k.n[i] = k.n[j];
+          k.n[j] = x;
         }
-      }
-      for (int t = 0; t < 3; ++t) {
-        const uint32_t f = cf.face[c][t];
-        const uint8_t* fc = hex::kFaceCorners[f];
-        Key k;
-        bool smallest = true;
-        int first = -1;
-        for (int i = 0; i < 4; ++i) {
-          k.n[i] = hx.n[fc[i]].idx();
-          smallest &= k.n[i] >= v;
-          if (first < 0 && k.n[i] == v) first = i;
-        }
-        if (!smallest || fc[first] != c) continue;
-        // Sorting network of four.
-        const auto cs = [&](int i, int j) {
-          if (k.n[j] < k.n[i]) {
-            const uint32_t x = k.n[i];
-            k.n[i] = k.n[j];
-            k.n[j] = x;
-          }
-        };
-        cs(0, 1);
-        cs(2, 3);
-        cs(0, 2);
-        cs(1, 3);
-        cs(1, 2);
-        k.hf = h * 6 + f;
-        if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+      };
+      cs(0, 1);
+      cs(2, 3);
+      cs(0, 2);
+      cs(1, 3);
+      cs(1, 2);
+      k.hf = hf;
+      if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+    }
+    for (uint32_t it = digons ? corner_start[v] : 0; digons && it < corner_start[v + 1]; ++it) {
+      const uint32_t hf = corner_items[it];
+      const uint8_t* fc = hex::kFaceCorners[hf % 6];
+      const Hex8& hx = hxs[hf / 6];
+      uint32_t pos = 0;
+      while (hx.n[fc[pos]].idx() != v) ++pos;  // the side has v at one corner (no wedge here)
+      const uint32_t a = hx.n[fc[(pos + 1) & 3]].idx(), b = hx.n[fc[(pos + 3) & 3]].idx();
+      if (!dkeys.push_back(DigonKey{a < b ? a : b, a < b ? b : a, hf})) {
+        dg.out_of_memory = true;
+        digons = false;
       }
     }
     sort_small(keys.begin(), keys.end(), key_less);
@@ -913,30 +920,73 @@ Status check_vertex_links(const Stc& s, Diag& d) {
     return d.fail(Status::out_of_memory, "out of memory checking %u vertex links", nn);
   uint32_t* p = parent.data();
   for (uint32_t i = 0; i < nh * 8; ++i) p[i] = i;
+  const Link* link = s.link.data();
+  const uint8_t* hflags = s.hex_flags.data();
+  const Hex8* hxs = s.hex_nodes.data();
+  int32_t* ch = chi2.data();
+  uint8_t* bd = bnd.data();
+  // Side hf's link terms, each corner joined to the corner of the same node on the linked side
+  // (the first such corner there: with a wedge's repeated nodes, the side's own search).
+  const auto search_side = [&](uint32_t hf) {
+    const uint32_t h = hf / 6, f = hf % 6;
+    const Hex8& hx = hxs[h];
+    const Link l = link[hf];
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t c = hex::kFaceCorners[f][i], v = hx.n[c].idx();
+      if (!l.is_half_face()) {
+        ch[v] -= 2;
+        bd[v] = 1;
+        continue;
+      }
+      ch[v] -= 1;
+      const uint32_t o = l.half_face().idx();
+      const Hex8& ox = hxs[o / 6];
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t c2 = hex::kFaceCorners[o % 6][k];
+        if (ox.n[c2].idx() == v) {
+          const uint32_t ra = uf_find(p, h * 8 + c), rb = uf_find(p, (o / 6) * 8 + c2);
+          if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
+          break;
+        }
+      }
+    }
+  };
   for (uint32_t h = 0; h < nh; ++h) {
     if (!alive(s, h)) continue;
-    const Hex8& hx = s.hex_nodes[HexId(h)];
-    for (int c = 0; c < 8; ++c) chi2[hx.n[c].idx()] += 2;
+    const Hex8& hx = hxs[h];
+    for (int c = 0; c < 8; ++c) ch[hx.n[c].idx()] += 2;
     for (uint32_t f = 0; f < 6; ++f) {
-      const Link l = s.link[half_face(HexId(h), f)];
-      for (int i = 0; i < 4; ++i) {
-        const uint32_t c = hex::kFaceCorners[f][i], v = hx.n[c].idx();
-        if (!l.is_half_face()) {
-          chi2[v] -= 2;
-          bnd[v] = 1;
-          continue;
-        }
-        chi2[v] -= 1;
-        const uint32_t o = l.half_face().idx();
-        const Hex8& ox = s.hex_nodes[HexId(o / 6)];
-        for (int k = 0; k < 4; ++k) {
-          const uint32_t c2 = hex::kFaceCorners[o % 6][k];
-          if (ox.n[c2].idx() == v) {
-            const uint32_t ra = uf_find(p, h * 8 + c), rb = uf_find(p, (o / 6) * 8 + c2);
-            if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
-            break;
-          }
-        }
+      const uint32_t hf = h * 6 + f;
+      const Link l = link[hf];
+      if (!l.is_half_face() || ((hflags[h] | hflags[l.half_face().idx() / 6]) & kHexWedge)) {
+        search_side(hf);
+        continue;
+      }
+      // Two hexes with distinct corners (hex-corners-distinct) whose sides are one quad in
+      // opposite orientations (link-nodes): corner i of the smaller side is corner (k - i) & 3
+      // of the other for the one rotation k, the corner the search finds from either side. The
+      // pair is joined once, from its smaller side, with both sides' link terms (union-find
+      // roots are the smallest member, so the order of the joins changes nothing).
+      const uint32_t t = l.half_face().idx();
+      if (t < hf) continue;
+      const uint32_t h2 = t / 6;
+      const uint8_t* fa = hex::kFaceCorners[f];
+      const uint8_t* fb = hex::kFaceCorners[t % 6];
+      const Hex8& ox = hxs[h2];
+      uint32_t k = 0;
+      while (k < 4 && !(hx.n[fa[k]] == ox.n[fb[0]] && hx.n[fa[(k + 3) & 3]] == ox.n[fb[1]] &&
+                        hx.n[fa[(k + 2) & 3]] == ox.n[fb[2]] &&
+                        hx.n[fa[(k + 1) & 3]] == ox.n[fb[3]]))
+        ++k;
+      if (k == 4) {  // not after link-nodes passed; searched as a wedge side would be
+        search_side(hf);
+        search_side(t);
+        continue;
+      }
+      for (uint32_t i = 0; i < 4; ++i) {
+        ch[hx.n[fa[i]].idx()] -= 2;
+        const uint32_t ra = uf_find(p, h * 8 + fa[i]), rb = uf_find(p, h2 * 8 + fb[(k - i) & 3]);
+        if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
       }
     }
   }
@@ -1058,12 +1108,8 @@ static Status check_face_digons(const Digons& dg, Diag& d) {
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial;
   STC_TRY(check_links(s, partial, d));
-  NodeCorners nc(s.alloc());
-  STC_TRY(node_corners(s, nc, d));
   Digons dg;
-  STC_TRY(check_corners_and_faces(s, flags, nc, d, dg));
-  nc.start.reset();  // its last user: not kept through the dual's checks
-  nc.items.reset();
+  STC_TRY(check_corners_and_faces(s, flags, d, dg));
   if (!s.dual_valid) return Status::ok;
   STC_TRY(check_dual_sizes(s, d));
   STC_TRY(check_two_cells(s, flags, d));

@@ -145,8 +145,10 @@ Status two_cells(Stc& s, Vec<uint8_t>& rot, bool have_rot, Vec<uint8_t>& firsts,
                         hf + 1, h + 1, f + 1, local_face_name(f), t + 1, t / 6 + 1, t % 6 + 1,
                         local_face_name(t % 6));
         rt[hf] = rt[t] = uint8_t(k);
-      } else if (t == hf || !(link[t] == Link::to(HalfFaceId(hf)))) {
-        bad = true;  // the smaller side checked the rest when it linked back here
+      } else if (t == hf || !alive(s, t / 6) || !(link[t] == Link::to(HalfFaceId(hf)))) {
+        // The smaller side checked the rest when it linked back here, unless its hex is removed
+        // (removed hexes are skipped): a chord walked into it would overrun chord_steps.
+        bad = true;
         break;
       }
       kind_f[f] = kTwoCellCycle;
