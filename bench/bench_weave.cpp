@@ -201,7 +201,7 @@ void print_row(const char* name, const Result& r, const Rates& base) {
 // One box woven through the C++ API without the final check; then the dual is built again and
 // checked, each timed: the weave proper is the first time minus the dual build.
 struct Phases {
-  double weave = 0, dual = 0, check = 0, peak_bytes = 0;
+  double weave = 0, dual = 0, check = 0, peak_bytes = 0, check_peak_bytes = 0;
   size_t hexes = 0;
   bool ok = false;
 };
@@ -232,9 +232,11 @@ Phases phases_once(int n) {
     t = cpu_now();
     if (stc::build_dual(out, d) != stc::Status::ok) return p;
     p.dual = cpu_now() - t;
+    heap.peak = heap.live;
     t = cpu_now();
     if (stc::check_stc(out, stc::kCheckStrict, d) != stc::Status::ok) return p;
     p.check = cpu_now() - t;
+    p.check_peak_bytes = double(heap.peak - base);
     p.weave = total - p.dual;
     p.hexes = out.num_hexes();
     p.ok = true;
@@ -243,8 +245,8 @@ Phases phases_once(int n) {
 }
 
 int run_phases(const std::vector<int>& sizes, int repeats) {
-  printf("%-10s %9s %9s %9s %9s %9s %10s %10s\n", "box", "hexes", "weave s", "dual s", "check s",
-         "total s", "hexes/s", "peak B/hex");
+  printf("%-10s %9s %9s %9s %9s %9s %10s %10s %10s\n", "box", "hexes", "weave s", "dual s",
+         "check s", "total s", "hexes/s", "peak B/hex", "check B/hex");
   int failures = 0;
   for (int n : sizes) {
     std::vector<Phases> runs;
@@ -265,13 +267,15 @@ int run_phases(const std::vector<int>& sizes, int repeats) {
     };
     const double w = median(&Phases::weave), du = median(&Phases::dual),
                  c = median(&Phases::check), all = w + du + c;
-    printf("box %-6d %9zu %9.3f %9.3f %9.3f %9.3f %10.0f %10.1f\n", n, runs[0].hexes, w, du, c, all,
-           double(runs[0].hexes) / all, runs[0].peak_bytes / double(runs[0].hexes));
+    printf("box %-6d %9zu %9.3f %9.3f %9.3f %9.3f %10.0f %10.1f %10.1f\n", n, runs[0].hexes, w, du,
+           c, all, double(runs[0].hexes) / all, runs[0].peak_bytes / double(runs[0].hexes),
+           runs[0].check_peak_bytes / double(runs[0].hexes));
     fflush(stdout);
   }
   printf("thread CPU seconds, median of %d runs: weave = stc::weave without its final check minus "
          "the dual build; dual = build_dual of the result; check = check_stc (strict) of it; "
-         "peak B/hex = peak live bytes of stc::weave / hexes\n", repeats);
+         "peak B/hex = peak live bytes of stc::weave / hexes; check B/hex = peak live bytes during "
+         "check_stc (the woven STC and its dual included) / hexes\n", repeats);
   return failures ? 1 : 0;
 }
 

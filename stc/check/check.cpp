@@ -229,21 +229,13 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   const Hex8* hxs = s.hex_nodes.data();
   const Link* link = s.link.data();
-  // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
-  // node.
-  bool digons = strict;
-  // The sides bucketed by node (counting sorts, in hex order): `sides` by each side's smallest
-  // node, `corners` (strict) each face (interior ones once) at each of its four nodes. These are
-  // the keys the node's hex corners give, gathered from the 6 sides of each hex rather than
-  // from the 3 sides at each of its 8 corners.
-  Vec<uint32_t> side_start(s.alloc()), side_items(s.alloc());
-  Vec<uint32_t> corner_start(s.alloc()), corner_items(s.alloc());
-  if (!side_start.assign(size_t(nn) + 1, 0u) || !side_items.resize(size_t(nh) * 6))
-    return d.fail(Status::out_of_memory, "out of memory checking faces");
-  if (digons && !corner_start.assign(size_t(nn) + 1, 0u)) {
-    dg.out_of_memory = true;
-    digons = false;
-  }
+  // The sides bucketed by node with counting sorts, in hex order: first by each side's
+  // smallest node for face-in-two-hexes, then (strict) each face, interior ones once, at each
+  // of its four nodes for face-digon. These are the keys the node's hex corners give, gathered
+  // from the 6 sides of each hex rather than from the 3 sides at each of its 8 corners; one
+  // bucket array at a time is alive, and digons are only recorded (reported after the dual's
+  // checks), so the face pass may run to its end first.
+  Vec<uint32_t> start(s.alloc()), items(s.alloc());
   const auto smallest = [](const uint32_t* n) {
     const uint32_t a = n[0] < n[1] ? n[0] : n[1], b = n[2] < n[3] ? n[2] : n[3];
     return a < b ? a : b;
@@ -252,59 +244,42 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
     const Link l = link[hf];
     return !(l.is_half_face() && l.half_face().idx() < hf);
   };
-  {
-    uint32_t* sc = side_start.data() + 1;
-    uint32_t* cc = digons ? corner_start.data() + 1 : nullptr;
+  // Buckets of the sides emit(hf, n, fn) names for each live hex side hf with nodes n (fn calls
+  // its argument once per bucket the side goes to); false when out of memory.
+  const auto bucket = [&](auto emit) {
+    if (!start.assign(size_t(nn) + 1, 0u)) return false;
+    uint32_t* st = start.data();
     for (uint32_t h = 0; h < nh; ++h) {
       if (!alive(s, h)) continue;
       for (uint32_t f = 0; f < 6; ++f) {
         uint32_t n[4];
         for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
-        ++sc[smallest(n)];
-        if (cc && canonical(h * 6 + f))
-          for (int i = 0; i < 4; ++i) ++cc[n[i]];
+        emit(h * 6 + f, n, [st](uint32_t v) { ++st[v + 1]; });
       }
     }
-  }
-  for (uint32_t v = 0; v < nn; ++v) side_start[v + 1] += side_start[v];
-  if (digons) {
-    for (uint32_t v = 0; v < nn; ++v) corner_start[v + 1] += corner_start[v];
-    if (!corner_items.resize(corner_start[nn])) {
-      dg.out_of_memory = true;
-      digons = false;
-      corner_start.reset();
-    }
-  }
-  {
-    // Placed through start[v] (bucket v - 1's end), which ends as bucket v's start.
-    uint32_t* sc = side_start.data();
-    uint32_t* si = side_items.data();
-    uint32_t* cc = digons ? corner_start.data() : nullptr;
-    uint32_t* ci = corner_items.data();
-    for (uint32_t h = 0; h < nh; ++h) {
+    for (uint32_t v = 0; v < nn; ++v) st[v + 1] += st[v];
+    if (!items.resize(st[nn])) return false;
+    uint32_t* it = items.data();
+    for (uint32_t h = 0; h < nh; ++h) {  // placed through start[v], which ends at bucket v + 1
       if (!alive(s, h)) continue;
       for (uint32_t f = 0; f < 6; ++f) {
         uint32_t n[4];
         for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
-        si[sc[smallest(n)]++] = h * 6 + f;
-        if (cc && canonical(h * 6 + f))
-          for (int i = 0; i < 4; ++i) ci[cc[n[i]]++] = h * 6 + f;
+        const uint32_t hf = h * 6 + f;
+        emit(hf, n, [st, it, hf](uint32_t v) { it[st[v]++] = hf; });
       }
     }
-    for (uint32_t v = nn; v > 0; --v) sc[v] = sc[v - 1];
-    sc[0] = 0;
-    if (cc) {
-      for (uint32_t v = nn; v > 0; --v) cc[v] = cc[v - 1];
-      cc[0] = 0;
-    }
-  }
+    for (uint32_t v = nn; v > 0; --v) st[v] = st[v - 1];
+    st[0] = 0;
+    return true;
+  };
+  if (!bucket([&](uint32_t, const uint32_t* n, auto put) { put(smallest(n)); }))
+    return d.fail(Status::out_of_memory, "out of memory checking faces");
   Vec<Key> keys(s.alloc());
-  Vec<DigonKey> dkeys(s.alloc());
   for (uint32_t v = 0; v < nn; ++v) {
     keys.clear();
-    dkeys.clear();
-    for (uint32_t it = side_start[v]; it < side_start[v + 1]; ++it) {
-      const uint32_t hf = side_items[it];
+    for (uint32_t it = start[v]; it < start[v + 1]; ++it) {
+      const uint32_t hf = items[it];
       const uint8_t* fc = hex::kFaceCorners[hf % 6];
       const Hex8& hx = hxs[hf / 6];
       Key k;
@@ -324,18 +299,6 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
       cs(1, 2);
       k.hf = hf;
       if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
-    }
-    for (uint32_t it = digons ? corner_start[v] : 0; digons && it < corner_start[v + 1]; ++it) {
-      const uint32_t hf = corner_items[it];
-      const uint8_t* fc = hex::kFaceCorners[hf % 6];
-      const Hex8& hx = hxs[hf / 6];
-      uint32_t pos = 0;
-      while (hx.n[fc[pos]].idx() != v) ++pos;  // the side has v at one corner (no wedge here)
-      const uint32_t a = hx.n[fc[(pos + 1) & 3]].idx(), b = hx.n[fc[(pos + 3) & 3]].idx();
-      if (!dkeys.push_back(DigonKey{a < b ? a : b, a < b ? b : a, hf})) {
-        dg.out_of_memory = true;
-        digons = false;
-      }
     }
     sort_small(keys.begin(), keys.end(), key_less);
     for (size_t i = 0; i < keys.size();) {
@@ -358,7 +321,34 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
       }
       i = j;
     }
-    if (!digons) continue;
+  }
+  keys.reset();
+  // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
+  // node.
+  if (!strict) return Status::ok;
+  items.reset();
+  if (!bucket([&](uint32_t hf, const uint32_t* n, auto put) {
+        if (canonical(hf))
+          for (int i = 0; i < 4; ++i) put(n[i]);
+      })) {
+    dg.out_of_memory = true;
+    return Status::ok;
+  }
+  Vec<DigonKey> dkeys(s.alloc());
+  for (uint32_t v = 0; v < nn; ++v) {
+    dkeys.clear();
+    for (uint32_t it = start[v]; it < start[v + 1]; ++it) {
+      const uint32_t hf = items[it];
+      const uint8_t* fc = hex::kFaceCorners[hf % 6];
+      const Hex8& hx = hxs[hf / 6];
+      uint32_t pos = 0;
+      while (hx.n[fc[pos]].idx() != v) ++pos;  // the side has v at one corner
+      const uint32_t a = hx.n[fc[(pos + 1) & 3]].idx(), b = hx.n[fc[(pos + 3) & 3]].idx();
+      if (!dkeys.push_back(DigonKey{a < b ? a : b, a < b ? b : a, hf})) {
+        dg.out_of_memory = true;
+        return Status::ok;
+      }
+    }
     sort_small(dkeys.begin(), dkeys.end(), digon_less);
     for (size_t i = 0; i + 1 < dkeys.size(); ++i) {
       const DigonKey &x = dkeys[i], &y = dkeys[i + 1];
@@ -367,8 +357,7 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
       dg.v = v;
       dg.x = x;
       dg.y = y;
-      digons = false;
-      break;
+      return Status::ok;
     }
   }
   return Status::ok;
