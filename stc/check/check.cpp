@@ -123,9 +123,9 @@ void sort_small(T* b, T* e, Less less) {
 
 
 // face-digon (strict): faces (interior ones once) keyed by each corner and its two neighbours;
-// equal keys of distinct faces are a digon. Gathered node by node with the face keys of
-// check_corners_and_faces, and reported by check_stc in the order of the invariants, after the
-// dual's checks.
+// equal keys of distinct faces are a digon. Gathered around each 2-cell by check_two_cells
+// (digons_around) and reported by check_stc in the order of the invariants, after the dual's
+// checks; the first in node order, then (a, b), then the two smallest faces.
 struct DigonKey {
   uint32_t a, b, hf;
 };
@@ -135,8 +135,7 @@ struct Digons {
   DigonKey x{}, y{};
 };
 
-Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
-                               Digons& dg) {
+Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
@@ -221,60 +220,37 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
   const auto same_nodes = [](const Key& a, const Key& b) {
     return a.n[0] == b.n[0] && a.n[1] == b.n[1] && a.n[2] == b.n[2] && a.n[3] == b.n[3];
   };
-  const auto digon_less = [](const DigonKey& x, const DigonKey& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.hf < y.hf;
-  };
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   const Hex8* hxs = s.hex_nodes.data();
-  const Link* link = s.link.data();
-  // The sides bucketed by node with counting sorts, in hex order: first by each side's
-  // smallest node for face-in-two-hexes, then (strict) each face, interior ones once, at each
-  // of its four nodes for face-digon. These are the keys the node's hex corners give, gathered
-  // from the 6 sides of each hex rather than from the 3 sides at each of its 8 corners; one
-  // bucket array at a time is alive, and digons are only recorded (reported after the dual's
-  // checks), so the face pass may run to its end first.
+  // face-in-two-hexes: the sides bucketed by their smallest node with a counting sort, in hex
+  // order: the keys the node's hex corners give, gathered from the 6 sides of each hex rather
+  // than from the 3 sides at each of its 8 corners.
   Vec<uint32_t> start(s.alloc()), items(s.alloc());
-  const auto smallest = [](const uint32_t* n) {
-    const uint32_t a = n[0] < n[1] ? n[0] : n[1], b = n[2] < n[3] ? n[2] : n[3];
-    return a < b ? a : b;
+  const auto smallest = [hxs](uint32_t h, uint32_t f) {
+    const uint8_t* fc = hex::kFaceCorners[f];
+    const uint32_t a = hxs[h].n[fc[0]].idx(), b = hxs[h].n[fc[1]].idx();
+    const uint32_t c = hxs[h].n[fc[2]].idx(), e = hxs[h].n[fc[3]].idx();
+    const uint32_t x = a < b ? a : b, y = c < e ? c : e;
+    return x < y ? x : y;
   };
-  const auto canonical = [link](uint32_t hf) {
-    const Link l = link[hf];
-    return !(l.is_half_face() && l.half_face().idx() < hf);
-  };
-  // Buckets of the sides emit(hf, n, fn) names for each live hex side hf with nodes n (fn calls
-  // its argument once per bucket the side goes to); false when out of memory.
-  const auto bucket = [&](auto emit) {
-    if (!start.assign(size_t(nn) + 1, 0u)) return false;
-    uint32_t* st = start.data();
-    for (uint32_t h = 0; h < nh; ++h) {
-      if (!alive(s, h)) continue;
-      for (uint32_t f = 0; f < 6; ++f) {
-        uint32_t n[4];
-        for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
-        emit(h * 6 + f, n, [st](uint32_t v) { ++st[v + 1]; });
-      }
-    }
-    for (uint32_t v = 0; v < nn; ++v) st[v + 1] += st[v];
-    if (!items.resize(st[nn])) return false;
-    uint32_t* it = items.data();
-    for (uint32_t h = 0; h < nh; ++h) {  // placed through start[v], which ends at bucket v + 1
-      if (!alive(s, h)) continue;
-      for (uint32_t f = 0; f < 6; ++f) {
-        uint32_t n[4];
-        for (int i = 0; i < 4; ++i) n[i] = hxs[h].n[hex::kFaceCorners[f][i]].idx();
-        const uint32_t hf = h * 6 + f;
-        emit(hf, n, [st, it, hf](uint32_t v) { it[st[v]++] = hf; });
-      }
-    }
-    for (uint32_t v = nn; v > 0; --v) st[v] = st[v - 1];
-    st[0] = 0;
-    return true;
-  };
-  if (!bucket([&](uint32_t, const uint32_t* n, auto put) { put(smallest(n)); }))
+  if (!start.assign(size_t(nn) + 1, 0u))
     return d.fail(Status::out_of_memory, "out of memory checking faces");
+  uint32_t* st = start.data();
+  uint32_t sides = 0;
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (!alive(s, h)) continue;
+    for (uint32_t f = 0; f < 6; ++f) ++st[smallest(h, f) + 1];
+    sides += 6;
+  }
+  for (uint32_t v = 0; v < nn; ++v) st[v + 1] += st[v];
+  if (!items.resize(sides)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+  uint32_t* si = items.data();
+  for (uint32_t h = 0; h < nh; ++h) {  // placed through start[v], which ends at bucket v + 1
+    if (!alive(s, h)) continue;
+    for (uint32_t f = 0; f < 6; ++f) si[st[smallest(h, f)]++] = h * 6 + f;
+  }
+  for (uint32_t v = nn; v > 0; --v) st[v] = st[v - 1];
+  st[0] = 0;
   Vec<Key> keys(s.alloc());
   for (uint32_t v = 0; v < nn; ++v) {
     keys.clear();
@@ -320,44 +296,6 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d,
                         k.n[2] + 1, k.n[3] + 1);
       }
       i = j;
-    }
-  }
-  keys.reset();
-  // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
-  // node.
-  if (!strict) return Status::ok;
-  items.reset();
-  if (!bucket([&](uint32_t hf, const uint32_t* n, auto put) {
-        if (canonical(hf))
-          for (int i = 0; i < 4; ++i) put(n[i]);
-      })) {
-    dg.out_of_memory = true;
-    return Status::ok;
-  }
-  Vec<DigonKey> dkeys(s.alloc());
-  for (uint32_t v = 0; v < nn; ++v) {
-    dkeys.clear();
-    for (uint32_t it = start[v]; it < start[v + 1]; ++it) {
-      const uint32_t hf = items[it];
-      const uint8_t* fc = hex::kFaceCorners[hf % 6];
-      const Hex8& hx = hxs[hf / 6];
-      uint32_t pos = 0;
-      while (hx.n[fc[pos]].idx() != v) ++pos;  // the side has v at one corner
-      const uint32_t a = hx.n[fc[(pos + 1) & 3]].idx(), b = hx.n[fc[(pos + 3) & 3]].idx();
-      if (!dkeys.push_back(DigonKey{a < b ? a : b, a < b ? b : a, hf})) {
-        dg.out_of_memory = true;
-        return Status::ok;
-      }
-    }
-    sort_small(dkeys.begin(), dkeys.end(), digon_less);
-    for (size_t i = 0; i + 1 < dkeys.size(); ++i) {
-      const DigonKey &x = dkeys[i], &y = dkeys[i + 1];
-      if (x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
-      dg.found = true;  // the first node with a digon, and its first pair, as reported before
-      dg.v = v;
-      dg.x = x;
-      dg.y = y;
-      return Status::ok;
     }
   }
   return Status::ok;
@@ -430,9 +368,11 @@ Status check_dual_sizes(const Stc& s, Diag& d) {
 }
 
 // One 2-cell walked by node pairs from incidence (h, e): calls visit(h, e) for each hex edge on
-// it, returns the TwoCellKind, or -1 if the rotation does not close up within `limit` steps.
-template <class Visit>
-int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit visit) {
+// it and cross(h, e, t, link) for each side it tries to leave a hex through (hex::kEdgeFaces[e]
+// [t]: every STC edge around the 2-cell once, and a chain's two end sides), returns the
+// TwoCellKind, or -1 if the rotation does not close up within `limit` steps.
+template <class Visit, class Cross>
+int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit visit, Cross cross) {
   const EdgeFaceTable& T = edge_face_table();
   const Hex8& h0x = s.hex_nodes[HexId(h0)];
   const NodeId na = h0x.n[hex::kEdgeCorners[e0][0]], nb = h0x.n[hex::kEdgeCorners[e0][1]];
@@ -443,6 +383,7 @@ int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit vi
     if (dir == 1) visit(h, e);
     for (;;) {
       const Link l = s.link[half_face(HexId(h), hex::kEdgeFaces[e][t])];
+      cross(h, e, t, l);
       if (!l.is_half_face()) {
         if (l.is_open())
           kind = kTwoCellOpen;
@@ -473,15 +414,117 @@ int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit vi
   return kind;
 }
 
-Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
+// face-digon around one 2-cell: a digon's two faces share the mesh edges v-a and v-b, so both
+// are sides around the 2-cell of v-a, and so is every face with that key at v. After the
+// dual's checks every hex side on the edge v-a is a side of the walked ring, so the digons
+// found here are the ones the faces keyed at each node give. Each face is taken once, by its
+// smaller side (a boundary or open side is its own), at each end v of the edge, keyed by its
+// other neighbour w of v; the smallest digon (node, then a < b, then the two smallest faces) is
+// kept, as the node order of keys reported it.
+struct DigonSide {
+  uint32_t w, hf;
+};
+struct DigonRing {
+  // The faces at the edge's smaller node (0) and larger node (1): n[q] of at[q], which is
+  // sized beforehand for the 2-cell (one entry per side crossed).
+  Vec<DigonSide> at[2];
+  uint32_t n[2] = {0, 0};
+  explicit DigonRing(Alloc& a) : at{Vec<DigonSide>(a), Vec<DigonSide>(a)} {}
+  bool start(uint32_t sides) {
+    n[0] = n[1] = 0;
+    return (at[0].size() >= sides || at[0].resize(sides)) &&
+           (at[1].size() >= sides || at[1].resize(sides));
+  }
+};
+// other_corner[e][t][q]: in face kEdgeFaces[e][t], the neighbour of edge e's corner q that is
+// not on e.
+struct DigonTable {
+  uint8_t other_corner[12][2][2];
+  DigonTable() {
+    for (int e = 0; e < 12; ++e)
+      for (int t = 0; t < 2; ++t) {
+        const uint8_t* fc = hex::kFaceCorners[hex::kEdgeFaces[e][t]];
+        for (int q = 0; q < 2; ++q) {
+          const int c = hex::kEdgeCorners[e][q], o = hex::kEdgeCorners[e][1 - q];
+          int pos = 0;
+          while (fc[pos] != c) ++pos;
+          const int n1 = fc[(pos + 1) & 3], n3 = fc[(pos + 3) & 3];
+          other_corner[e][t][q] = uint8_t(n1 == o ? n3 : n1);
+        }
+      }
+  }
+};
+const DigonTable& digon_table() {
+  static const DigonTable t;
+  return t;
+}
+
+// The face the walk around the 2-cell of nodes lo < hi crosses from incidence (h, e) through
+// hex::kEdgeFaces[e][t], named by its smaller side (at most `sides` calls after
+// r.start(sides)).
+inline void digon_side(const Stc& s, const DigonTable& T, uint32_t h, uint32_t e, uint32_t t,
+                       Link l, uint32_t lo, DigonRing& r) {
+  const Hex8& hx = s.hex_nodes[HexId(h)];
+  const uint32_t q0 = hx.n[hex::kEdgeCorners[e][0]].idx() == lo ? 0u : 1u;
+  uint32_t hf = h * 6 + hex::kEdgeFaces[e][t];
+  if (l.is_half_face() && l.half_face().idx() < hf) hf = l.half_face().idx();
+  for (uint32_t q = 0; q < 2; ++q) {
+    const uint32_t end = q ^ q0;
+    r.at[end][r.n[end]++] = DigonSide{hx.n[T.other_corner[e][t][q]].idx(), hf};
+  }
+}
+
+void digons_around(const DigonRing& r, uint32_t lo, uint32_t hi, Digons& dg) {
+  for (uint32_t end = 0; end < 2; ++end) {
+    const DigonSide* at = r.at[end].data();
+    const uint32_t v = end ? hi : lo, other = end ? lo : hi;
+    if (dg.found && v > dg.v) continue;
+    const size_t n = r.n[end];
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        if (at[i].w != at[j].w || at[i].hf == at[j].hf) continue;
+        const uint32_t w = at[i].w;
+        const uint32_t a = other < w ? other : w, b = other < w ? w : other;
+        if (dg.found && !(v < dg.v || a < dg.x.a || (a == dg.x.a && b < dg.x.b))) continue;
+        uint32_t f1 = kNone, f2 = kNone;  // the group's two smallest faces
+        for (size_t k = 0; k < n; ++k) {
+          const uint32_t hf = at[k].hf;
+          if (at[k].w != w || hf == f1 || hf == f2) continue;
+          if (hf < f1) {
+            f2 = f1;
+            f1 = hf;
+          } else if (hf < f2) {
+            f2 = hf;
+          }
+        }
+        dg.found = true;
+        dg.v = v;
+        dg.x = DigonKey{a, b, f1};
+        dg.y = DigonKey{a, b, f2};
+      }
+  }
+}
+
+Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const DualIndex& D = s.dual;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t ne = static_cast<uint32_t>(D.edge_a.size());
   bool any_wedge = false;
-  Vec<uint32_t> count(s.alloc()), first(s.alloc());
-  if (!count.assign(ne, 0u) || !first.assign(ne, kNone))
+  // face-digon (strict: no wedge hex got here): gathered around each 2-cell as it is walked.
+  bool digons = strict && !dg.out_of_memory;
+  DigonRing ring(s.alloc());
+  const DigonTable& dt = digon_table();
+  // Per 2-cell, together (one cache line for the random accesses by 2-cell id): its hex edges
+  // counted, its first incidence (12 * hex + edge) and the sheet of that incidence.
+  struct Cell {
+    uint32_t count, first;
+    SheetId sheet;
+  };
+  Vec<Cell> cells(s.alloc());
+  if (!cells.assign(ne, Cell{0u, kNone, SheetId::invalid()}))
     return d.fail(Status::out_of_memory, "out of memory checking %u 2-cells", ne);
+  Cell* cell = cells.data();
   for (uint32_t h = 0; h < nh; ++h) {
     const bool live = alive(s, h);
     any_wedge |= live && wedge(s, h);
@@ -508,11 +551,15 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
                       "edge %u of hex %u (nodes %u-%u) is on 2-cell %u of nodes %u-%u", e + 1,
                       h + 1, lo.idx() + 1, hi.idx() + 1, id.idx() + 1, D.edge_a[id].idx() + 1,
                       D.edge_b[id].idx() + 1);
-      if (count[id.idx()]++ == 0) first[id.idx()] = h * 12 + e;
       // All incidences of a 2-cell are on one sheet (that of its first incidence).
-      const uint32_t f0 = first[id.idx()];
-      const SheetId want = D.hex_sheet[(f0 / 12) * 3 + hex::edge_axis(int(f0 % 12))];
+      Cell& c = cell[id.idx()];
       const SheetId got = D.hex_sheet[h * 3 + hex::edge_axis(int(e))];
+      if (c.count++ == 0) {
+        c.first = h * 12 + e;
+        c.sheet = got;
+      }
+      const uint32_t f0 = c.first;
+      const SheetId want = c.sheet;
       if (got != want || (!D.edge_sheet.empty() && D.edge_sheet[id] != want))
         return broken(d, "two-cell-sheet",
                       "2-cell %u is on sheet %u (edge %u of hex %u) but its edge %u of hex %u is "
@@ -522,18 +569,28 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
     }
   }
   for (uint32_t id = 0; id < ne; ++id) {
-    if (!count[id]) return broken(d, "two-cell-cycle", "2-cell %u has no hex edge", id + 1);
-    const uint32_t h0 = first[id] / 12, e0 = first[id] % 12;
+    const uint32_t count = cell[id].count;
+    if (!count) return broken(d, "two-cell-cycle", "2-cell %u has no hex edge", id + 1);
+    const uint32_t h0 = cell[id].first / 12, e0 = cell[id].first % 12;
     uint32_t seen = 0;
     bool foreign = false;
     uint32_t fh = 0, fe = 0;
-    const int kind = walk_two_cell(s, h0, e0, count[id] + 1u, [&](uint32_t h, uint32_t e) {
+    const uint32_t lo = D.edge_a[EdgeId(id)].idx();
+    // The walk below crosses a side per step, its step limit + 1 = count + 2 at most, and a
+    // chain's two ends.
+    if (digons && !ring.start(count + 4u)) {
+      dg.out_of_memory = true;
+      digons = false;
+    }
+    const int kind = walk_two_cell(s, h0, e0, count + 1u, [&](uint32_t h, uint32_t e) {
       ++seen;
       if (D.hex_edge[h * 12 + e].idx() != id && !foreign) {
         foreign = true;
         fh = h;
         fe = e;
       }
+    }, [&](uint32_t h, uint32_t e, uint32_t t, Link l) {
+      if (digons) digon_side(s, dt, h, e, t, l, lo, ring);
     });
     if (kind < 0)
       return broken(d, "two-cell-cycle",
@@ -545,12 +602,12 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
       return broken(d, "two-cell-cycle",
                     "rotating around 2-cell %u reaches edge %u of hex %u, which is on 2-cell %u",
                     id + 1, fe + 1, fh + 1, D.hex_edge[fh * 12 + fe].idx() + 1);
-    if (seen != count[id])
+    if (seen != count)
       return broken(d, "two-cell-cycle",
                     "2-cell %u (nodes %u-%u) has %u hex edges but rotating around it meets %u: "
                     "its STC edges form more than one cycle or chain",
                     id + 1, D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1,
-                    count[id], seen);
+                    count, seen);
     if (D.edge_faces.rows()) {  // the optional cyclic order, when filled
       const uint32_t want = kind == kTwoCellCycle ? seen : seen + 1;
       const uint32_t got = D.edge_faces.row_size(EdgeId(id));
@@ -577,7 +634,11 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
     if (strict && kind == kTwoCellCycle && seen <= 2)
       return broken(d, "two-cell-degree", "interior 2-cell %u (nodes %u-%u) has %u hexes", id + 1,
                     D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1, seen);
+    if (digons) digons_around(ring, lo, D.edge_b[EdgeId(id)].idx(), dg);
   }
+  cells.reset();  // not kept through two-cell-distinct's own scratch
+  ring.at[0].reset();
+  ring.at[1].reset();
   if (!any_wedge && ne) {
     // two-cell-distinct: the 2-cells grouped by their smaller node (counting sort), a repeated
     // larger node within a group is a repeated pair; the smallest repeated pair is reported.
@@ -1098,10 +1159,10 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial;
   STC_TRY(check_links(s, partial, d));
   Digons dg;
-  STC_TRY(check_corners_and_faces(s, flags, d, dg));
+  STC_TRY(check_corners_and_faces(s, flags, d));
   if (!s.dual_valid) return Status::ok;
   STC_TRY(check_dual_sizes(s, d));
-  STC_TRY(check_two_cells(s, flags, d));
+  STC_TRY(check_two_cells(s, flags, d, dg));
   STC_TRY(check_chords(s, flags, d));
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
