@@ -206,7 +206,7 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
         return broken(d, "quad-linked", "surface quad %u is on no hex", q + 1);
   // face-in-two-hexes: the sides in the order of their sorted node sets (then half-face), node
   // by node: each side is taken at its smallest node, and each node's few sides are sorted in
-  // place. Linear.
+  // place. Linear: the sides are bucketed by that node with a counting sort, in hex order.
   struct Key {
     uint32_t n[4];
     uint32_t hf;
@@ -222,9 +222,6 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
   };
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
   const Hex8* hxs = s.hex_nodes.data();
-  // face-in-two-hexes: the sides bucketed by their smallest node with a counting sort, in hex
-  // order: the keys the node's hex corners give, gathered from the 6 sides of each hex rather
-  // than from the 3 sides at each of its 8 corners.
   Vec<uint32_t> start(s.alloc()), items(s.alloc());
   const auto smallest = [hxs](uint32_t h, uint32_t f) {
     const uint8_t* fc = hex::kFaceCorners[f];
