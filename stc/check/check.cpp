@@ -416,7 +416,7 @@ int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit vi
 // dual's checks every hex side on the edge v-a is a side of the walked ring, so the digons
 // found here are the ones the faces keyed at each node give. Each face is taken once, by its
 // smaller side (a boundary or open side is its own), at each end v of the edge, keyed by its
-// other neighbour w of v; the smallest digon (node, then a < b, then the two smallest faces) is
+// other neighbour w of v (digon_side); the smallest digon (node, then a < b, then the two smallest faces) is
 // kept, as the node order of keys reported it.
 struct DigonSide {
   uint32_t w, hf;
@@ -459,15 +459,17 @@ const DigonTable& digon_table() {
 // The face the walk around the 2-cell of nodes lo < hi crosses from incidence (h, e) through
 // hex::kEdgeFaces[e][t], named by its smaller side (at most `sides` calls after
 // r.start(sides)).
+// Only keys with w above the edge's other node are kept: the digon of node v and neighbours
+// a < b is then found once, around the 2-cell of v-a.
 inline void digon_side(const Stc& s, const DigonTable& T, uint32_t h, uint32_t e, uint32_t t,
-                       Link l, uint32_t lo, DigonRing& r) {
+                       Link l, uint32_t lo, uint32_t hi, DigonRing& r) {
   const Hex8& hx = s.hex_nodes[HexId(h)];
   const uint32_t q0 = hx.n[hex::kEdgeCorners[e][0]].idx() == lo ? 0u : 1u;
   uint32_t hf = h * 6 + hex::kEdgeFaces[e][t];
   if (l.is_half_face() && l.half_face().idx() < hf) hf = l.half_face().idx();
   for (uint32_t q = 0; q < 2; ++q) {
-    const uint32_t end = q ^ q0;
-    r.at[end][r.n[end]++] = DigonSide{hx.n[T.other_corner[e][t][q]].idx(), hf};
+    const uint32_t end = q ^ q0, w = hx.n[T.other_corner[e][t][q]].idx();
+    if (w > (end ? lo : hi)) r.at[end][r.n[end]++] = DigonSide{w, hf};
   }
 }
 
@@ -572,7 +574,7 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
     uint32_t seen = 0;
     bool foreign = false;
     uint32_t fh = 0, fe = 0;
-    const uint32_t lo = D.edge_a[EdgeId(id)].idx();
+    const uint32_t lo = D.edge_a[EdgeId(id)].idx(), hi = D.edge_b[EdgeId(id)].idx();
     // The walk below crosses a side per step, its step limit + 1 = count + 2 at most, and a
     // chain's two ends.
     if (digons && !ring.start(count + 4u)) {
@@ -587,7 +589,7 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
         fe = e;
       }
     }, [&](uint32_t h, uint32_t e, uint32_t t, Link l) {
-      if (digons) digon_side(s, dt, h, e, t, l, lo, ring);
+      if (digons) digon_side(s, dt, h, e, t, l, lo, hi, ring);
     });
     if (kind < 0)
       return broken(d, "two-cell-cycle",
@@ -631,7 +633,7 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
     if (strict && kind == kTwoCellCycle && seen <= 2)
       return broken(d, "two-cell-degree", "interior 2-cell %u (nodes %u-%u) has %u hexes", id + 1,
                     D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1, seen);
-    if (digons) digons_around(ring, lo, D.edge_b[EdgeId(id)].idx(), dg);
+    if (digons) digons_around(ring, lo, hi, dg);
   }
   cells.reset();  // not kept through two-cell-distinct's own scratch
   ring.at[0].reset();
