@@ -514,16 +514,11 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
   bool digons = strict && !dg.out_of_memory;
   DigonRing ring(s.alloc());
   const DigonTable& dt = digon_table();
-  // Per 2-cell, together (one cache line for the random accesses by 2-cell id): its hex edges
-  // counted, its first incidence (12 * hex + edge) and the sheet of that incidence.
-  struct Cell {
-    uint32_t count, first;
-    SheetId sheet;
-  };
-  Vec<Cell> cells(s.alloc());
-  if (!cells.assign(ne, Cell{0u, kNone, SheetId::invalid()}))
+  // Per 2-cell: its hex edges counted, and its first incidence (12 * hex + edge). (Kept apart:
+  // one array of both and the first incidence's sheet measured slower at 100^3.)
+  Vec<uint32_t> count(s.alloc()), first(s.alloc());
+  if (!count.assign(ne, 0u) || !first.assign(ne, kNone))
     return d.fail(Status::out_of_memory, "out of memory checking %u 2-cells", ne);
-  Cell* cell = cells.data();
   for (uint32_t h = 0; h < nh; ++h) {
     const bool live = alive(s, h);
     any_wedge |= live && wedge(s, h);
@@ -551,14 +546,10 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
                       h + 1, lo.idx() + 1, hi.idx() + 1, id.idx() + 1, D.edge_a[id].idx() + 1,
                       D.edge_b[id].idx() + 1);
       // All incidences of a 2-cell are on one sheet (that of its first incidence).
-      Cell& c = cell[id.idx()];
+      if (count[id.idx()]++ == 0) first[id.idx()] = h * 12 + e;
+      const uint32_t f0 = first[id.idx()];
+      const SheetId want = D.hex_sheet[(f0 / 12) * 3 + hex::edge_axis(int(f0 % 12))];
       const SheetId got = D.hex_sheet[h * 3 + hex::edge_axis(int(e))];
-      if (c.count++ == 0) {
-        c.first = h * 12 + e;
-        c.sheet = got;
-      }
-      const uint32_t f0 = c.first;
-      const SheetId want = c.sheet;
       if (got != want || (!D.edge_sheet.empty() && D.edge_sheet[id] != want))
         return broken(d, "two-cell-sheet",
                       "2-cell %u is on sheet %u (edge %u of hex %u) but its edge %u of hex %u is "
@@ -568,20 +559,19 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
     }
   }
   for (uint32_t id = 0; id < ne; ++id) {
-    const uint32_t count = cell[id].count;
-    if (!count) return broken(d, "two-cell-cycle", "2-cell %u has no hex edge", id + 1);
-    const uint32_t h0 = cell[id].first / 12, e0 = cell[id].first % 12;
+    if (!count[id]) return broken(d, "two-cell-cycle", "2-cell %u has no hex edge", id + 1);
+    const uint32_t h0 = first[id] / 12, e0 = first[id] % 12;
     uint32_t seen = 0;
     bool foreign = false;
     uint32_t fh = 0, fe = 0;
     const uint32_t lo = D.edge_a[EdgeId(id)].idx(), hi = D.edge_b[EdgeId(id)].idx();
-    // The walk below crosses a side per step, its step limit + 1 = count + 2 at most, and a
-    // chain's two ends.
-    if (digons && !ring.start(count + 4u)) {
+    // The walk below crosses a side per step, its step limit + 1 = count[id] + 2 at most, and
+    // a chain's two ends.
+    if (digons && !ring.start(count[id] + 4u)) {
       dg.out_of_memory = true;
       digons = false;
     }
-    const int kind = walk_two_cell(s, h0, e0, count + 1u, [&](uint32_t h, uint32_t e) {
+    const int kind = walk_two_cell(s, h0, e0, count[id] + 1u, [&](uint32_t h, uint32_t e) {
       ++seen;
       if (D.hex_edge[h * 12 + e].idx() != id && !foreign) {
         foreign = true;
@@ -601,12 +591,12 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
       return broken(d, "two-cell-cycle",
                     "rotating around 2-cell %u reaches edge %u of hex %u, which is on 2-cell %u",
                     id + 1, fe + 1, fh + 1, D.hex_edge[fh * 12 + fe].idx() + 1);
-    if (seen != count)
+    if (seen != count[id])
       return broken(d, "two-cell-cycle",
                     "2-cell %u (nodes %u-%u) has %u hex edges but rotating around it meets %u: "
                     "its STC edges form more than one cycle or chain",
                     id + 1, D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1,
-                    count, seen);
+                    count[id], seen);
     if (D.edge_faces.rows()) {  // the optional cyclic order, when filled
       const uint32_t want = kind == kTwoCellCycle ? seen : seen + 1;
       const uint32_t got = D.edge_faces.row_size(EdgeId(id));
@@ -635,7 +625,8 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
                     D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1, seen);
     if (digons) digons_around(ring, lo, hi, dg);
   }
-  cells.reset();  // not kept through two-cell-distinct's own scratch
+  count.reset();  // not kept through two-cell-distinct's own scratch
+  first.reset();
   ring.at[0].reset();
   ring.at[1].reset();
   if (!any_wedge && ne) {
