@@ -107,54 +107,6 @@ inline uint32_t uf_find(uint32_t* p, uint32_t x) {
 
 // ---- primal -----------------------------------------------------------------------------
 
-// The hex corners at each node: row v lists 8 * h + c for every live hex h whose corner c is
-// v, in hex order (a counting sort: linear). Node ids were range-checked by check_links.
-struct NodeCorners {
-  Vec<uint32_t> start, items;
-  explicit NodeCorners(Alloc& a) : start(a), items(a) {}
-};
-
-Status node_corners(const Stc& s, NodeCorners& nc, Diag& d) {
-  const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
-  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
-  if (!nc.start.assign(size_t(nn) + 1, 0u))
-    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
-  size_t n = 0;
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (int c = 0; c < 8; ++c) ++nc.start[s.hex_nodes[HexId(h)].n[c].idx() + 1];
-    n += 8;
-  }
-  for (uint32_t v = 0; v < nn; ++v) nc.start[v + 1] += nc.start[v];
-  if (!nc.items.resize(n))
-    return d.fail(Status::out_of_memory, "out of memory listing the hexes at %u nodes", nn);
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (uint32_t c = 0; c < 8; ++c) nc.items[nc.start[s.hex_nodes[HexId(h)].n[c].idx()]++] = h * 8 + c;
-  }
-  for (uint32_t v = nn; v > 0; --v) nc.start[v] = nc.start[v - 1];
-  nc.start[0] = 0;
-  return Status::ok;
-}
-
-// The three faces at each hex corner and the corner's position in each.
-struct CornerFaces {
-  uint8_t face[8][3], pos[8][3];
-  CornerFaces() {
-    uint8_t n[8] = {};
-    for (uint8_t f = 0; f < 6; ++f)
-      for (uint8_t k = 0; k < 4; ++k) {
-        const uint8_t c = hex::kFaceCorners[f][k];
-        face[c][n[c]] = f;
-        pos[c][n[c]++] = k;
-      }
-  }
-};
-const CornerFaces& corner_faces() {
-  static const CornerFaces t;
-  return t;
-}
-
 template <class T, class Less>
 void sort_small(T* b, T* e, Less less) {
   if (e - b > 32) {
@@ -171,9 +123,9 @@ void sort_small(T* b, T* e, Less less) {
 
 
 // face-digon (strict): faces (interior ones once) keyed by each corner and its two neighbours;
-// equal keys of distinct faces are a digon. Gathered in check_corners_and_faces's walk over
-// each node's hex corners (one pass over the corners instead of two), and reported by
-// check_stc in the order of the invariants, after the dual's checks.
+// equal keys of distinct faces are a digon. Gathered around each 2-cell by check_two_cells
+// (digons_around) and reported by check_stc in the order of the invariants, after the dual's
+// checks; the first in node order, then (a, b), then the two smallest faces.
 struct DigonKey {
   uint32_t a, b, hf;
 };
@@ -183,8 +135,7 @@ struct Digons {
   DigonKey x{}, y{};
 };
 
-Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& nc, Diag& d,
-                               Digons& dg) {
+Status check_corners_and_faces(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
@@ -254,8 +205,8 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
       if (!s.quad_link[QuadId(q)].valid())
         return broken(d, "quad-linked", "surface quad %u is on no hex", q + 1);
   // face-in-two-hexes: the sides in the order of their sorted node sets (then half-face), node
-  // by node: each side is taken at its smallest node, from that node's hex corners (the side's
-  // first corner on it), and each node's few sides are sorted in place. Linear, no big array.
+  // by node: each side is taken at its smallest node, and each node's few sides are sorted in
+  // place. Linear: the sides are bucketed by that node with a counting sort, in hex order.
   struct Key {
     uint32_t n[4];
     uint32_t hf;
@@ -269,66 +220,58 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
   const auto same_nodes = [](const Key& a, const Key& b) {
     return a.n[0] == b.n[0] && a.n[1] == b.n[1] && a.n[2] == b.n[2] && a.n[3] == b.n[3];
   };
-  const auto digon_less = [](const DigonKey& x, const DigonKey& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.hf < y.hf;
-  };
-  const CornerFaces& cf = corner_faces();
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
+  const Hex8* hxs = s.hex_nodes.data();
+  Vec<uint32_t> start(s.alloc()), items(s.alloc());
+  const auto smallest = [hxs](uint32_t h, uint32_t f) {
+    const uint8_t* fc = hex::kFaceCorners[f];
+    const uint32_t a = hxs[h].n[fc[0]].idx(), b = hxs[h].n[fc[1]].idx();
+    const uint32_t c = hxs[h].n[fc[2]].idx(), e = hxs[h].n[fc[3]].idx();
+    const uint32_t x = a < b ? a : b, y = c < e ? c : e;
+    return x < y ? x : y;
+  };
+  if (!start.assign(size_t(nn) + 1, 0u))
+    return d.fail(Status::out_of_memory, "out of memory checking faces");
+  uint32_t* st = start.data();
+  uint32_t sides = 0;
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (!alive(s, h)) continue;
+    for (uint32_t f = 0; f < 6; ++f) ++st[smallest(h, f) + 1];
+    sides += 6;
+  }
+  for (uint32_t v = 0; v < nn; ++v) st[v + 1] += st[v];
+  if (!items.resize(sides)) return d.fail(Status::out_of_memory, "out of memory checking faces");
+  uint32_t* si = items.data();
+  for (uint32_t h = 0; h < nh; ++h) {  // placed through start[v], which ends at bucket v + 1
+    if (!alive(s, h)) continue;
+    for (uint32_t f = 0; f < 6; ++f) si[st[smallest(h, f)]++] = h * 6 + f;
+  }
+  for (uint32_t v = nn; v > 0; --v) st[v] = st[v - 1];
+  st[0] = 0;
   Vec<Key> keys(s.alloc());
-  Vec<DigonKey> dkeys(s.alloc());
-  // No wedge hex gets here in strict mode (refused above): every corner of a hex is a distinct
-  // node.
-  bool digons = strict;
   for (uint32_t v = 0; v < nn; ++v) {
     keys.clear();
-    dkeys.clear();
-    for (uint32_t it = nc.start[v]; it < nc.start[v + 1]; ++it) {
-      const uint32_t h = nc.items[it] / 8, c = nc.items[it] % 8;
-      const Hex8& hx = s.hex_nodes[HexId(h)];
-      for (int t = 0; t < 3 && digons; ++t) {
-        const uint32_t f = cf.face[c][t], k = cf.pos[c][t];
-        const HalfFaceId hf = half_face(HexId(h), f);
-        const Link l = s.link[hf];
-        if (l.is_half_face() && l.half_face() < hf) continue;
-        const uint8_t* fc = hex::kFaceCorners[f];
-        uint32_t a = hx.n[fc[(k + 1) & 3]].idx();
-        uint32_t b = hx.n[fc[(k + 3) & 3]].idx();
-        if (b < a) std::swap(a, b);
-        if (!dkeys.push_back(DigonKey{a, b, hf.idx()})) {
-          dg.out_of_memory = true;
-          digons = false;
+    for (uint32_t it = start[v]; it < start[v + 1]; ++it) {
+      const uint32_t hf = items[it];
+      const uint8_t* fc = hex::kFaceCorners[hf % 6];
+      const Hex8& hx = hxs[hf / 6];
+      Key k;
+      for (int i = 0; i < 4; ++i) k.n[i] = hx.n[fc[i]].idx();
+      // Sorting network of four.
+      const auto cs = [&](int i, int j) {
+        if (k.n[j] < k.n[i]) {
+          const uint32_t x = k.n[i];
+          k.n[i] = k.n[j];
+          k.n[j] = x;
         }
-      }
-      for (int t = 0; t < 3; ++t) {
-        const uint32_t f = cf.face[c][t];
-        const uint8_t* fc = hex::kFaceCorners[f];
-        Key k;
-        bool smallest = true;
-        int first = -1;
-        for (int i = 0; i < 4; ++i) {
-          k.n[i] = hx.n[fc[i]].idx();
-          smallest &= k.n[i] >= v;
-          if (first < 0 && k.n[i] == v) first = i;
-        }
-        if (!smallest || fc[first] != c) continue;
-        // Sorting network of four.
-        const auto cs = [&](int i, int j) {
-          if (k.n[j] < k.n[i]) {
-            const uint32_t x = k.n[i];
-            k.n[i] = k.n[j];
-            k.n[j] = x;
-          }
-        };
-        cs(0, 1);
-        cs(2, 3);
-        cs(0, 2);
-        cs(1, 3);
-        cs(1, 2);
-        k.hf = h * 6 + f;
-        if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
-      }
+      };
+      cs(0, 1);
+      cs(2, 3);
+      cs(0, 2);
+      cs(1, 3);
+      cs(1, 2);
+      k.hf = hf;
+      if (!keys.push_back(k)) return d.fail(Status::out_of_memory, "out of memory checking faces");
     }
     sort_small(keys.begin(), keys.end(), key_less);
     for (size_t i = 0; i < keys.size();) {
@@ -350,18 +293,6 @@ Status check_corners_and_faces(const Stc& s, uint32_t flags, const NodeCorners& 
                         k.n[2] + 1, k.n[3] + 1);
       }
       i = j;
-    }
-    if (!digons) continue;
-    sort_small(dkeys.begin(), dkeys.end(), digon_less);
-    for (size_t i = 0; i + 1 < dkeys.size(); ++i) {
-      const DigonKey &x = dkeys[i], &y = dkeys[i + 1];
-      if (x.a != y.a || x.b != y.b || x.hf == y.hf) continue;
-      dg.found = true;  // the first node with a digon, and its first pair, as reported before
-      dg.v = v;
-      dg.x = x;
-      dg.y = y;
-      digons = false;
-      break;
     }
   }
   return Status::ok;
@@ -434,9 +365,11 @@ Status check_dual_sizes(const Stc& s, Diag& d) {
 }
 
 // One 2-cell walked by node pairs from incidence (h, e): calls visit(h, e) for each hex edge on
-// it, returns the TwoCellKind, or -1 if the rotation does not close up within `limit` steps.
-template <class Visit>
-int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit visit) {
+// it and cross(h, e, t, link) for each side it tries to leave a hex through (hex::kEdgeFaces[e]
+// [t]: every STC edge around the 2-cell once, and a chain's two end sides), returns the
+// TwoCellKind, or -1 if the rotation does not close up within `limit` steps.
+template <class Visit, class Cross>
+int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit visit, Cross cross) {
   const EdgeFaceTable& T = edge_face_table();
   const Hex8& h0x = s.hex_nodes[HexId(h0)];
   const NodeId na = h0x.n[hex::kEdgeCorners[e0][0]], nb = h0x.n[hex::kEdgeCorners[e0][1]];
@@ -447,6 +380,7 @@ int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit vi
     if (dir == 1) visit(h, e);
     for (;;) {
       const Link l = s.link[half_face(HexId(h), hex::kEdgeFaces[e][t])];
+      cross(h, e, t, l);
       if (!l.is_half_face()) {
         if (l.is_open())
           kind = kTwoCellOpen;
@@ -477,12 +411,111 @@ int walk_two_cell(const Stc& s, uint32_t h0, uint32_t e0, size_t limit, Visit vi
   return kind;
 }
 
-Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
+// face-digon around one 2-cell: a digon's two faces share the mesh edges v-a and v-b, so both
+// are sides around the 2-cell of v-a, and so is every face with that key at v. After the
+// dual's checks every hex side on the edge v-a is a side of the walked ring, so the digons
+// found here are the ones the faces keyed at each node give. Each face is taken once, by its
+// smaller side (a boundary or open side is its own), at each end v of the edge, keyed by its
+// other neighbour w of v (digon_side); the smallest digon (node, then a < b, then the two smallest faces) is
+// kept, as the node order of keys reported it.
+struct DigonSide {
+  uint32_t w, hf;
+};
+struct DigonRing {
+  // The faces at the edge's smaller node (0) and larger node (1): n[q] of at[q], which is
+  // sized beforehand for the 2-cell (one entry per side crossed).
+  Vec<DigonSide> at[2];
+  uint32_t n[2] = {0, 0};
+  explicit DigonRing(Alloc& a) : at{Vec<DigonSide>(a), Vec<DigonSide>(a)} {}
+  bool start(uint32_t sides) {
+    n[0] = n[1] = 0;
+    return (at[0].size() >= sides || at[0].resize(sides)) &&
+           (at[1].size() >= sides || at[1].resize(sides));
+  }
+};
+// other_corner[e][t][q]: in face kEdgeFaces[e][t], the neighbour of edge e's corner q that is
+// not on e.
+struct DigonTable {
+  uint8_t other_corner[12][2][2];
+  DigonTable() {
+    for (int e = 0; e < 12; ++e)
+      for (int t = 0; t < 2; ++t) {
+        const uint8_t* fc = hex::kFaceCorners[hex::kEdgeFaces[e][t]];
+        for (int q = 0; q < 2; ++q) {
+          const int c = hex::kEdgeCorners[e][q], o = hex::kEdgeCorners[e][1 - q];
+          int pos = 0;
+          while (fc[pos] != c) ++pos;
+          const int n1 = fc[(pos + 1) & 3], n3 = fc[(pos + 3) & 3];
+          other_corner[e][t][q] = uint8_t(n1 == o ? n3 : n1);
+        }
+      }
+  }
+};
+const DigonTable& digon_table() {
+  static const DigonTable t;
+  return t;
+}
+
+// The face the walk around the 2-cell of nodes lo < hi crosses from incidence (h, e) through
+// hex::kEdgeFaces[e][t], named by its smaller side (at most `sides` calls after
+// r.start(sides)).
+// Only keys with w above the edge's other node are kept: the digon of node v and neighbours
+// a < b is then found once, around the 2-cell of v-a.
+inline void digon_side(const Stc& s, const DigonTable& T, uint32_t h, uint32_t e, uint32_t t,
+                       Link l, uint32_t lo, uint32_t hi, DigonRing& r) {
+  const Hex8& hx = s.hex_nodes[HexId(h)];
+  const uint32_t q0 = hx.n[hex::kEdgeCorners[e][0]].idx() == lo ? 0u : 1u;
+  uint32_t hf = h * 6 + hex::kEdgeFaces[e][t];
+  if (l.is_half_face() && l.half_face().idx() < hf) hf = l.half_face().idx();
+  for (uint32_t q = 0; q < 2; ++q) {
+    const uint32_t end = q ^ q0, w = hx.n[T.other_corner[e][t][q]].idx();
+    if (w > (end ? lo : hi)) r.at[end][r.n[end]++] = DigonSide{w, hf};
+  }
+}
+
+void digons_around(const DigonRing& r, uint32_t lo, uint32_t hi, Digons& dg) {
+  for (uint32_t end = 0; end < 2; ++end) {
+    const DigonSide* at = r.at[end].data();
+    const uint32_t v = end ? hi : lo, other = end ? lo : hi;
+    if (dg.found && v > dg.v) continue;
+    const size_t n = r.n[end];
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        if (at[i].w != at[j].w || at[i].hf == at[j].hf) continue;
+        const uint32_t w = at[i].w;
+        const uint32_t a = other < w ? other : w, b = other < w ? w : other;
+        if (dg.found && !(v < dg.v || a < dg.x.a || (a == dg.x.a && b < dg.x.b))) continue;
+        uint32_t f1 = kNone, f2 = kNone;  // the group's two smallest faces
+        for (size_t k = 0; k < n; ++k) {
+          const uint32_t hf = at[k].hf;
+          if (at[k].w != w || hf == f1 || hf == f2) continue;
+          if (hf < f1) {
+            f2 = f1;
+            f1 = hf;
+          } else if (hf < f2) {
+            f2 = hf;
+          }
+        }
+        dg.found = true;
+        dg.v = v;
+        dg.x = DigonKey{a, b, f1};
+        dg.y = DigonKey{a, b, f2};
+      }
+  }
+}
+
+Status check_two_cells(const Stc& s, uint32_t flags, Diag& d, Digons& dg) {
   const bool partial = flags & kCheckPartial, strict = flags & kCheckStrict;
   const DualIndex& D = s.dual;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t ne = static_cast<uint32_t>(D.edge_a.size());
   bool any_wedge = false;
+  // face-digon (strict: no wedge hex got here): gathered around each 2-cell as it is walked.
+  bool digons = strict && !dg.out_of_memory;
+  DigonRing ring(s.alloc());
+  const DigonTable& dt = digon_table();
+  // Per 2-cell: its hex edges counted, and its first incidence (12 * hex + edge). (Kept apart:
+  // one array of both and the first incidence's sheet measured slower at 100^3.)
   Vec<uint32_t> count(s.alloc()), first(s.alloc());
   if (!count.assign(ne, 0u) || !first.assign(ne, kNone))
     return d.fail(Status::out_of_memory, "out of memory checking %u 2-cells", ne);
@@ -512,8 +545,8 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
                       "edge %u of hex %u (nodes %u-%u) is on 2-cell %u of nodes %u-%u", e + 1,
                       h + 1, lo.idx() + 1, hi.idx() + 1, id.idx() + 1, D.edge_a[id].idx() + 1,
                       D.edge_b[id].idx() + 1);
-      if (count[id.idx()]++ == 0) first[id.idx()] = h * 12 + e;
       // All incidences of a 2-cell are on one sheet (that of its first incidence).
+      if (count[id.idx()]++ == 0) first[id.idx()] = h * 12 + e;
       const uint32_t f0 = first[id.idx()];
       const SheetId want = D.hex_sheet[(f0 / 12) * 3 + hex::edge_axis(int(f0 % 12))];
       const SheetId got = D.hex_sheet[h * 3 + hex::edge_axis(int(e))];
@@ -531,6 +564,13 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
     uint32_t seen = 0;
     bool foreign = false;
     uint32_t fh = 0, fe = 0;
+    const uint32_t lo = D.edge_a[EdgeId(id)].idx(), hi = D.edge_b[EdgeId(id)].idx();
+    // The walk below crosses a side per step, its step limit + 1 = count[id] + 2 at most, and
+    // a chain's two ends.
+    if (digons && !ring.start(count[id] + 4u)) {
+      dg.out_of_memory = true;
+      digons = false;
+    }
     const int kind = walk_two_cell(s, h0, e0, count[id] + 1u, [&](uint32_t h, uint32_t e) {
       ++seen;
       if (D.hex_edge[h * 12 + e].idx() != id && !foreign) {
@@ -538,6 +578,8 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
         fh = h;
         fe = e;
       }
+    }, [&](uint32_t h, uint32_t e, uint32_t t, Link l) {
+      if (digons) digon_side(s, dt, h, e, t, l, lo, hi, ring);
     });
     if (kind < 0)
       return broken(d, "two-cell-cycle",
@@ -581,7 +623,12 @@ Status check_two_cells(const Stc& s, uint32_t flags, Diag& d) {
     if (strict && kind == kTwoCellCycle && seen <= 2)
       return broken(d, "two-cell-degree", "interior 2-cell %u (nodes %u-%u) has %u hexes", id + 1,
                     D.edge_a[EdgeId(id)].idx() + 1, D.edge_b[EdgeId(id)].idx() + 1, seen);
+    if (digons) digons_around(ring, lo, hi, dg);
   }
+  count.reset();  // not kept through two-cell-distinct's own scratch
+  first.reset();
+  ring.at[0].reset();
+  ring.at[1].reset();
   if (!any_wedge && ne) {
     // two-cell-distinct: the 2-cells grouped by their smaller node (counting sort), a repeated
     // larger node within a group is a repeated pair; the smallest repeated pair is reported.
@@ -913,30 +960,73 @@ Status check_vertex_links(const Stc& s, Diag& d) {
     return d.fail(Status::out_of_memory, "out of memory checking %u vertex links", nn);
   uint32_t* p = parent.data();
   for (uint32_t i = 0; i < nh * 8; ++i) p[i] = i;
+  const Link* link = s.link.data();
+  const uint8_t* hflags = s.hex_flags.data();
+  const Hex8* hxs = s.hex_nodes.data();
+  int32_t* ch = chi2.data();
+  uint8_t* bd = bnd.data();
+  // Side hf's link terms, each corner joined to the corner of the same node on the linked side
+  // (the first such corner there: with a wedge's repeated nodes, the side's own search).
+  const auto search_side = [&](uint32_t hf) {
+    const uint32_t h = hf / 6, f = hf % 6;
+    const Hex8& hx = hxs[h];
+    const Link l = link[hf];
+    for (int i = 0; i < 4; ++i) {
+      const uint32_t c = hex::kFaceCorners[f][i], v = hx.n[c].idx();
+      if (!l.is_half_face()) {
+        ch[v] -= 2;
+        bd[v] = 1;
+        continue;
+      }
+      ch[v] -= 1;
+      const uint32_t o = l.half_face().idx();
+      const Hex8& ox = hxs[o / 6];
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t c2 = hex::kFaceCorners[o % 6][k];
+        if (ox.n[c2].idx() == v) {
+          const uint32_t ra = uf_find(p, h * 8 + c), rb = uf_find(p, (o / 6) * 8 + c2);
+          if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
+          break;
+        }
+      }
+    }
+  };
   for (uint32_t h = 0; h < nh; ++h) {
     if (!alive(s, h)) continue;
-    const Hex8& hx = s.hex_nodes[HexId(h)];
-    for (int c = 0; c < 8; ++c) chi2[hx.n[c].idx()] += 2;
+    const Hex8& hx = hxs[h];
+    for (int c = 0; c < 8; ++c) ch[hx.n[c].idx()] += 2;
     for (uint32_t f = 0; f < 6; ++f) {
-      const Link l = s.link[half_face(HexId(h), f)];
-      for (int i = 0; i < 4; ++i) {
-        const uint32_t c = hex::kFaceCorners[f][i], v = hx.n[c].idx();
-        if (!l.is_half_face()) {
-          chi2[v] -= 2;
-          bnd[v] = 1;
-          continue;
-        }
-        chi2[v] -= 1;
-        const uint32_t o = l.half_face().idx();
-        const Hex8& ox = s.hex_nodes[HexId(o / 6)];
-        for (int k = 0; k < 4; ++k) {
-          const uint32_t c2 = hex::kFaceCorners[o % 6][k];
-          if (ox.n[c2].idx() == v) {
-            const uint32_t ra = uf_find(p, h * 8 + c), rb = uf_find(p, (o / 6) * 8 + c2);
-            if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
-            break;
-          }
-        }
+      const uint32_t hf = h * 6 + f;
+      const Link l = link[hf];
+      if (!l.is_half_face() || ((hflags[h] | hflags[l.half_face().idx() / 6]) & kHexWedge)) {
+        search_side(hf);
+        continue;
+      }
+      // Two hexes with distinct corners (hex-corners-distinct) whose sides are one quad in
+      // opposite orientations (link-nodes): corner i of the smaller side is corner (k - i) & 3
+      // of the other for the one rotation k, the corner the search finds from either side. The
+      // pair is joined once, from its smaller side, with both sides' link terms (union-find
+      // roots are the smallest member, so the order of the joins changes nothing).
+      const uint32_t t = l.half_face().idx();
+      if (t < hf) continue;
+      const uint32_t h2 = t / 6;
+      const uint8_t* fa = hex::kFaceCorners[f];
+      const uint8_t* fb = hex::kFaceCorners[t % 6];
+      const Hex8& ox = hxs[h2];
+      uint32_t k = 0;
+      while (k < 4 && !(hx.n[fa[k]] == ox.n[fb[0]] && hx.n[fa[(k + 3) & 3]] == ox.n[fb[1]] &&
+                        hx.n[fa[(k + 2) & 3]] == ox.n[fb[2]] &&
+                        hx.n[fa[(k + 1) & 3]] == ox.n[fb[3]]))
+        ++k;
+      if (k == 4) {  // not after link-nodes passed; searched as a wedge side would be
+        search_side(hf);
+        search_side(t);
+        continue;
+      }
+      for (uint32_t i = 0; i < 4; ++i) {
+        ch[hx.n[fa[i]].idx()] -= 2;
+        const uint32_t ra = uf_find(p, h * 8 + fa[i]), rb = uf_find(p, h2 * 8 + fb[(k - i) & 3]);
+        if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
       }
     }
   }
@@ -1058,15 +1148,11 @@ static Status check_face_digons(const Digons& dg, Diag& d) {
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   const bool partial = flags & kCheckPartial;
   STC_TRY(check_links(s, partial, d));
-  NodeCorners nc(s.alloc());
-  STC_TRY(node_corners(s, nc, d));
   Digons dg;
-  STC_TRY(check_corners_and_faces(s, flags, nc, d, dg));
-  nc.start.reset();  // its last user: not kept through the dual's checks
-  nc.items.reset();
+  STC_TRY(check_corners_and_faces(s, flags, d));
   if (!s.dual_valid) return Status::ok;
   STC_TRY(check_dual_sizes(s, d));
-  STC_TRY(check_two_cells(s, flags, d));
+  STC_TRY(check_two_cells(s, flags, d, dg));
   STC_TRY(check_chords(s, flags, d));
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
