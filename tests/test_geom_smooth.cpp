@@ -379,6 +379,7 @@ TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") 
   SmoothOptions plain;
   plain.laplacian_iterations = 20;
   plain.untangle_iterations = 0;
+  plain.maxmin_sweeps = 0;  // the untangling sweeps alone; the max-min pass is checked below
   const SmoothReport p = smooth(m, fixed, plain);
   MESSAGE("optimiser only: " << figures(p) << ", kept state " << int(p.kept));
   CHECK(p.inverted_before == 31);
@@ -411,6 +412,48 @@ TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") 
   const SmoothReport r2 = smooth(again, fixed, full);
   CHECK(r2.inverted_after == r.inverted_after);
   for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
+}
+
+TEST_CASE("the max-min pass lifts what the untangling sweeps leave just below zero") {
+  // The mesh of the test above with the default options (restarts, then the max-min pass on
+  // the hexes below 0.1 and their ring) against the same options without the pass: the pass
+  // starts from the best state and takes only strict gains, so it is never worse, and here it
+  // leaves fewer inverted hexes (measured 2026-12-18).
+  const std::string path = std::string(STC_SOURCE_DIR) + "/tests/data/woven_c3_F12_00000_tangled.exo";
+  Mesh start;
+  Diag d;
+  REQUIRE_MESSAGE(exo::read_exodus(path.c_str(), start, d) == Status::ok, d.message());
+  const Vec<uint8_t> fixed = boundary_fixed(start);
+  SmoothOptions without;
+  without.laplacian_iterations = 20;
+  without.maxmin_sweeps = 0;
+  Mesh a, b;
+  REQUIRE(a.copy_from(start, d) == Status::ok);
+  REQUIRE(b.copy_from(start, d) == Status::ok);
+  const SmoothReport r0 = smooth(a, fixed, without);
+  SmoothOptions with = without;
+  with.maxmin_sweeps = SmoothOptions().maxmin_sweeps;
+  REQUIRE(with.maxmin_sweeps > 0);
+  const SmoothReport r1 = smooth(b, fixed, with);
+  MESSAGE("without the max-min pass: " << figures(r0) << "; with it: " << figures(r1) << ", "
+          << r1.maxmin_sweeps << " max-min sweeps, " << r1.maxmin_moves << " moves, "
+          << r1.maxmin_evals << " evaluations, " << r1.maxmin_seconds << " s");
+  CHECK(r0.maxmin_sweeps == 0);
+  CHECK(r1.maxmin_sweeps > 0);
+  CHECK(r1.inverted_after <= r0.inverted_after);
+  if (r1.inverted_after == r0.inverted_after) CHECK(r1.min_sj_after >= r0.min_sj_after);
+  CHECK((r1.inverted_after < r0.inverted_after || r1.min_sj_after > r0.min_sj_after));
+  MeshCheckReport cr;
+  REQUIRE(check_hex_mesh(b, nullptr, cr, d) == Status::ok);
+  CHECK(cr.valid);
+  CHECK(cr.quality.inverted == r1.inverted_after);
+  CHECK(cr.quality.min == r1.min_sj_after);
+  // Deterministic.
+  Mesh again;
+  REQUIRE(again.copy_from(start, d) == Status::ok);
+  const SmoothReport r2 = smooth(again, fixed, with);
+  CHECK(r2.inverted_after == r1.inverted_after);
+  for (NodeId n : b.xyz.ids()) CHECK(memcmp(&b.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
 }
 
 TEST_CASE("restarts shake the nodes near the inverted hexes left and untangle again") {

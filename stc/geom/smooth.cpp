@@ -542,6 +542,184 @@ struct Smoother {
     return worst;
   }
 
+  // Min scaled Jacobian over the patch's corners at x, and whether a corner that is positive at
+  // x = 0 (pos0[t]) is not positive at x.
+  double star_min_sj(const double x[3], const uint8_t* pos0, bool* lost) const {
+    double lo = INFINITY;
+    *lost = false;
+    for (size_t t = 0; t < tets.size(); ++t) {
+      const Tet& T = tets[t];
+      double A[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) A[i][k] = T.c[i][k] + (T.role < 0 ? -x[k] : (i == T.role ? x[k] : 0.0));
+      double C[3];
+      cross(A[0], A[1], C);
+      const double det = dot(C, A[2]);
+      const double nn = std::sqrt(dot(A[0], A[0]) * dot(A[1], A[1]) * dot(A[2], A[2]));
+      const double sj = nn > 0 ? det / nn : -1.0;
+      if (pos0 && pos0[t] && !(sj > 0)) *lost = true;
+      lo = sj < lo ? sj : lo;
+    }
+    return tets.empty() ? 1.0 : lo;
+  }
+
+  // One max-min sweep (smooth.h) over the nodes flagged in `cand`: each free node moves, by a
+  // compass search over 14 directions (the axes and the cube diagonals, in the tangent plane for
+  // sliding nodes) with a step halved from a quarter of its mean edge length, to raise the min
+  // scaled Jacobian of the corners that depend on it. A move is taken only when that min rises
+  // strictly and no corner that was positive becomes inverted: the mesh's min never decreases
+  // and no hex becomes inverted. Returns the number of nodes moved.
+  size_t maxmin_sweep(const Vec<uint8_t>& cand, Vec<uint8_t>& pos0, size_t* evals,
+                      size_t* slide_moves) {
+    static const double kDirs[14][3] = {
+        {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
+        {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+    size_t moved_nodes = 0;
+    const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
+    const double zero[3] = {0, 0, 0};
+    for (uint32_t v = 0; v < nn; ++v) {
+      if (!cand[v] || !free_node(v)) continue;
+      const double L = edge_scale(v);
+      if (!(L > 0)) continue;
+      gather(v, L);
+      if (!pos0.resize(tets.size())) return moved_nodes;  // no memory: no pass, not an error
+      bool lost = false;
+      // pos0 is filled by a first pass with no reference.
+      double best = star_min_sj(zero, nullptr, &lost);
+      for (size_t t = 0; t < tets.size(); ++t) {
+        const Tet& T = tets[t];
+        double C[3];
+        cross(T.c[0], T.c[1], C);
+        const double det = dot(C, T.c[2]);
+        const double n3 = std::sqrt(dot(T.c[0], T.c[0]) * dot(T.c[1], T.c[1]) * dot(T.c[2], T.c[2]));
+        pos0[t] = n3 > 0 && det / n3 > 0;
+      }
+      const bool slides = sliding(v);
+      double dirs[14][3];
+      int nd = 0;
+      const Vec3 nrm = slides ? slide_normal(v) : Vec3{0, 0, 0};
+      for (int k = 0; k < 14; ++k) {
+        double d3[3] = {kDirs[k][0], kDirs[k][1], kDirs[k][2]};
+        if (slides) tangential(nrm, d3);
+        const double len = std::sqrt(dot(d3, d3));
+        if (!(len > 1e-6)) continue;
+        for (int i = 0; i < 3; ++i) dirs[nd][i] = d3[i] / len;
+        ++nd;
+      }
+      double x[3] = {0, 0, 0};
+      double step = 0.25;
+      for (int it = 0; it < 200 && step > 1e-5; ++it) {
+        int pick = -1;
+        double pick_val = best, y_pick[3] = {0, 0, 0};
+        for (int k = 0; k < nd; ++k) {
+          double y[3];
+          for (int i = 0; i < 3; ++i) y[i] = x[i] + step * dirs[k][i];
+          if (slides && !onto_surface(v, L, y)) continue;
+          ++*evals;
+          const double val = star_min_sj(y, pos0.data(), &lost);
+          if (!lost && val > pick_val) {
+            pick = k;
+            pick_val = val;
+            for (int i = 0; i < 3; ++i) y_pick[i] = y[i];
+          }
+        }
+        if (pick < 0) {
+          step *= 0.5;
+          continue;
+        }
+        best = pick_val;
+        for (int i = 0; i < 3; ++i) x[i] = y_pick[i];
+      }
+      if (!(dot(x, x) > 0)) continue;
+      place(v, L, x);
+      ++moved_nodes;
+      if (slides) ++*slide_moves;
+    }
+    return moved_nodes;
+  }
+
+  // Joint max-min on the free nodes of hex h (smooth.h): a search along deterministic
+  // pseudo-random directions in the space of all their positions, to raise the min scaled
+  // Jacobian over the corners of the hexes they are in. Where one node alone is stuck (its
+  // worst corner balanced against another of its corners), moving several at once is not.
+  // Same acceptance as maxmin_sweep. Returns whether the nodes moved; false also when out of
+  // memory (no search, not an error).
+  bool joint_maxmin(HexId h0, uint32_t seed, size_t* evals) {
+    uint32_t R[8];
+    double Ls[8];
+    int nr = 0;
+    for (int c = 0; c < 8; ++c) {
+      const uint32_t v = m.hexes[h0].n[c].idx();
+      if (!free_node(v) || sliding(v)) continue;
+      const double L = edge_scale(v);
+      if (!(L > 0)) continue;
+      R[nr] = v;
+      Ls[nr++] = L;
+    }
+    if (!nr) return false;
+    Vec<uint32_t> hs(m.xyz.raw().alloc());
+    for (int i = 0; i < nr; ++i)
+      for (uint32_t k = start[R[i]]; k < start[R[i] + 1]; ++k)
+        if (!hs.push_back(corners[k] / 8)) return false;
+    std::sort(hs.begin(), hs.end());
+    const size_t nh = static_cast<size_t>(std::unique(hs.begin(), hs.end()) - hs.begin());
+    Vec<uint8_t> pos0(m.xyz.raw().alloc());
+    if (!pos0.resize(nh * 8)) return false;
+    const auto measure = [&](bool ref, bool* lost) {
+      double lo = INFINITY;
+      *lost = false;
+      for (size_t i = 0; i < nh; ++i) {
+        Vec3 p[8];
+        hex_points(m, HexId(hs[i]), p);
+        for (int c = 0; c < 8; ++c) {
+          const double sj = corner_scaled_jacobian(p, c);
+          if (ref) pos0[8 * i + c] = sj > 0;
+          else if (pos0[8 * i + c] && !(sj > 0)) *lost = true;
+          lo = fmin(lo, sj);
+        }
+      }
+      return lo;
+    };
+    bool lost = false;
+    double best = measure(true, &lost);
+    Vec3 x0[8], xb[8];
+    for (int i = 0; i < nr; ++i) x0[i] = xb[i] = m.xyz[NodeId(R[i])];
+    double step = 0.1;
+    uint64_t st = (uint64_t(seed) << 32) ^ h0.idx();
+    bool moved = false;
+    for (int it = 0; it < 400 && step > 1e-5; ++it) {
+      bool improved = false;
+      for (int k = 0; k < 24 && !improved; ++k) {
+        double dir[8][3];
+        for (int i = 0; i < nr; ++i)
+          for (int j = 0; j < 3; ++j) {
+            uint64_t z = (st += 0x9e3779b97f4a7c15ull);
+            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+            z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+            z ^= z >> 31;
+            dir[i][j] = 2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0;
+          }
+        for (int sg = -1; sg <= 1 && !improved; sg += 2) {
+          for (int i = 0; i < nr; ++i) {
+            const double a = sg * step * Ls[i];
+            m.xyz[NodeId(R[i])] =
+                Vec3{xb[i].x + a * dir[i][0], xb[i].y + a * dir[i][1], xb[i].z + a * dir[i][2]};
+          }
+          ++*evals;
+          const double val = measure(false, &lost);
+          if (!lost && val > best) {
+            best = val;
+            for (int i = 0; i < nr; ++i) xb[i] = m.xyz[NodeId(R[i])];
+            improved = moved = true;
+          }
+        }
+      }
+      if (!improved) step *= 0.5;
+    }
+    for (int i = 0; i < nr; ++i) m.xyz[NodeId(R[i])] = moved ? xb[i] : x0[i];
+    return moved;
+  }
+
   // One optimiser sweep over the active nodes; returns the largest relative move and counts
   // accepted moves and node visits. A node stays active while it or a node of one of its hexes
   // moves by more than the tolerance, so converged regions cost nothing in later sweeps.
@@ -836,11 +1014,57 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     mesh_quality(m, r.after);
     if (!consider(4, r.after, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
   }
-  // r.after measured the last state considered; the best is that one or an earlier one.
-  if (!best_is_current) {
-    (void)m.xyz.copy_from(best);
-    mesh_quality(m, r.after);
+  // Local max-min (smooth.h) on the best state: the nodes of the hexes below maxmin_threshold
+  // and their ring, one at a time. Its moves never lower the mesh's min nor invert a hex, so
+  // the state replaces the best when strictly better and keeps the best's stage.
+  if (o.maxmin_sweeps && r.free_nodes) {
+    if (!best_is_current) (void)m.xyz.copy_from(best);
+    const Clock::time_point tm = Clock::now();
+    Vec<uint8_t> cand(m.xyz.raw().alloc()), pos0(m.xyz.raw().alloc());
+    if (cand.resize(m.xyz.size()) && pos0.reserve(4u * 64u)) {
+      for (uint32_t sw = 0; sw < o.maxmin_sweeps; ++sw) {
+        for (uint32_t v = 0; v < m.xyz.size(); ++v) cand[v] = 0;
+        size_t any = 0;
+        for (HexId h : m.hexes.ids()) {
+          Vec3 p[8];
+          hex_points(m, h, p);
+          if (!(hex_scaled_jacobian(p) < o.maxmin_threshold)) continue;
+          ++any;
+          for (int c = 0; c < 8; ++c) cand[m.hexes[h].n[c].idx()] = 1;
+        }
+        if (!any) break;
+        for (uint32_t ring = 0; ring < o.maxmin_rings; ++ring) {
+          for (HexId h : m.hexes.ids()) {
+            bool hit = false;
+            for (int c = 0; c < 8; ++c) hit |= cand[m.hexes[h].n[c].idx()] == 1;
+            if (hit)
+              for (int c = 0; c < 8; ++c)
+                if (!cand[m.hexes[h].n[c].idx()]) cand[m.hexes[h].n[c].idx()] = 2;
+          }
+          for (uint32_t v = 0; v < m.xyz.size(); ++v) cand[v] = cand[v] ? 1 : 0;
+        }
+        ++r.maxmin_sweeps;
+        size_t moved = s.maxmin_sweep(cand, pos0, &r.maxmin_evals, &r.slide_moves);
+        // Then the joint search on each hex still inverted or nearly flat.
+        for (HexId h : m.hexes.ids()) {
+          Vec3 p[8];
+          hex_points(m, h, p);
+          if (hex_scaled_jacobian(p) < o.maxmin_joint_threshold)
+            moved += s.joint_maxmin(h, sw, &r.maxmin_evals);
+        }
+        r.maxmin_moves += moved;
+        if (!moved) break;
+      }
+    }
+    QualityStats q;
+    mesh_quality(m, q);
+    const uint8_t stage = best_kept;
+    if (!consider(stage, q, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+    r.maxmin_seconds = seconds_since(tm);
   }
+  // The best state is the last one considered or an earlier one.
+  if (!best_is_current) (void)m.xyz.copy_from(best);
+  mesh_quality(m, r.after);
   r.kept = best_kept;
   r.min_sj_after = r.after.min;
   r.inverted_after = r.after.inverted;

@@ -90,6 +90,16 @@ struct SmoothOptions {
   double restart_amplitude = 0.3;
   uint32_t restart_rings = 1;
   uint32_t restart_rounds = 6;  // untangling rounds of a restart (beta, beta / 5, ...)
+  // Local max-min, last, on the best state: sweeps over the free nodes of the hexes whose
+  // scaled Jacobian is below maxmin_threshold and of their maxmin_rings hex rings; each node
+  // moves alone to raise the min scaled Jacobian of the corners that depend on it (compass
+  // search, strict improvement, no positive corner may become inverted). The untangling
+  // function stops at its margin and leaves corners just above or below zero that no single
+  // node's untangling or mean-ratio step lifts; a max-min step does. 0 sweeps skips it.
+  uint32_t maxmin_sweeps = 200;
+  double maxmin_threshold = 0.1;
+  uint32_t maxmin_rings = 1;
+  double maxmin_joint_threshold = 0.01;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
@@ -120,6 +130,9 @@ struct SmoothReport {
   // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep,
   // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
   uint8_t kept = 3;
+  uint32_t maxmin_sweeps = 0;            // max-min sweeps done
+  size_t maxmin_moves = 0, maxmin_evals = 0;  // nodes moved, star evaluations
+  double maxmin_seconds = 0;
   double seconds = 0, laplacian_seconds = 0, untangle_seconds = 0, optimise_seconds = 0;
 };
 
