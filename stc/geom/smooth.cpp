@@ -570,7 +570,7 @@ struct Smoother {
   // strictly and no corner that was positive becomes inverted: the mesh's min never decreases
   // and no hex becomes inverted. Returns the number of nodes moved.
   size_t maxmin_sweep(const Vec<uint8_t>& cand, Vec<uint8_t>& pos0, size_t* evals,
-                      size_t* slide_moves) {
+                      size_t budget, size_t* slide_moves) {
     static const double kDirs[14][3] = {
         {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},  {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
         {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
@@ -578,6 +578,7 @@ struct Smoother {
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     const double zero[3] = {0, 0, 0};
     for (uint32_t v = 0; v < nn; ++v) {
+      if (*evals >= budget) break;
       if (!cand[v] || !free_node(v)) continue;
       const double L = edge_scale(v);
       if (!(L > 0)) continue;
@@ -615,7 +616,7 @@ struct Smoother {
           double y[3];
           for (int i = 0; i < 3; ++i) y[i] = x[i] + step * dirs[k][i];
           if (slides && !onto_surface(v, L, y)) continue;
-          ++*evals;
+          *evals += tets.size();
           const double val = star_min_sj(y, pos0.data(), &lost);
           if (!lost && val > pick_val) {
             pick = k;
@@ -644,7 +645,7 @@ struct Smoother {
   // worst corner balanced against another of its corners), moving several at once is not.
   // Same acceptance as maxmin_sweep. Returns whether the nodes moved; false also when out of
   // memory (no search, not an error).
-  bool joint_maxmin(HexId h0, uint32_t seed, size_t* evals) {
+  bool joint_maxmin(HexId h0, uint32_t seed, size_t* evals, size_t budget) {
     uint32_t R[8];
     double Ls[8];
     int nr = 0;
@@ -687,7 +688,7 @@ struct Smoother {
     double step = 0.1;
     uint64_t st = (uint64_t(seed) << 32) ^ h0.idx();
     bool moved = false;
-    for (int it = 0; it < 400 && step > 1e-5; ++it) {
+    for (int it = 0; it < 400 && step > 1e-5 && *evals < budget; ++it) {
       bool improved = false;
       for (int k = 0; k < 24 && !improved; ++k) {
         double dir[8][3];
@@ -705,7 +706,7 @@ struct Smoother {
             m.xyz[NodeId(R[i])] =
                 Vec3{xb[i].x + a * dir[i][0], xb[i].y + a * dir[i][1], xb[i].z + a * dir[i][2]};
           }
-          ++*evals;
+          *evals += 8 * nh;
           const double val = measure(false, &lost);
           if (!lost && val > best) {
             best = val;
@@ -1044,13 +1045,14 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
           for (uint32_t v = 0; v < m.xyz.size(); ++v) cand[v] = cand[v] ? 1 : 0;
         }
         ++r.maxmin_sweeps;
-        size_t moved = s.maxmin_sweep(cand, pos0, &r.maxmin_evals, &r.slide_moves);
+        if (r.maxmin_evals >= o.maxmin_budget) break;
+        size_t moved = s.maxmin_sweep(cand, pos0, &r.maxmin_evals, o.maxmin_budget, &r.slide_moves);
         // Then the joint search on each hex still inverted or nearly flat.
         for (HexId h : m.hexes.ids()) {
           Vec3 p[8];
           hex_points(m, h, p);
           if (hex_scaled_jacobian(p) < o.maxmin_joint_threshold)
-            moved += s.joint_maxmin(h, sw, &r.maxmin_evals);
+            moved += s.joint_maxmin(h, sw, &r.maxmin_evals, o.maxmin_budget);
         }
         r.maxmin_moves += moved;
         if (!moved) break;

@@ -99,7 +99,13 @@ struct SmoothOptions {
   uint32_t maxmin_sweeps = 200;
   double maxmin_threshold = 0.1;
   uint32_t maxmin_rings = 1;
+  // Then, in each sweep, the free nodes (not the sliding ones) of each hex below
+  // maxmin_joint_threshold move together along deterministic pseudo-random directions
+  // (splitmix64), same acceptance: where the node-by-node search is stuck at a kink (the worst
+  // corner balanced against another corner of the same node), moving several nodes at once is
+  // not. The pass stops after maxmin_budget corner evaluations (a count of work, not seconds).
   double maxmin_joint_threshold = 0.01;
+  size_t maxmin_budget = 40000000;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
@@ -131,7 +137,7 @@ struct SmoothReport {
   // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
   uint8_t kept = 3;
   uint32_t maxmin_sweeps = 0;            // max-min sweeps done
-  size_t maxmin_moves = 0, maxmin_evals = 0;  // nodes moved, star evaluations
+  size_t maxmin_moves = 0, maxmin_evals = 0;  // moves, corner evaluations
   double maxmin_seconds = 0;
   double seconds = 0, laplacian_seconds = 0, untangle_seconds = 0, optimise_seconds = 0;
 };
