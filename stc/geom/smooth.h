@@ -36,7 +36,9 @@ namespace geom {
 // inverted corner could overflow) and accept any step that lowers their objective.
 // Whatever the phases do, the result is the best state seen (fewest inverted hexes, then the
 // highest min scaled Jacobian) among the input, the end of each phase and each untangling
-// sweep: smoothing never returns a mesh worse than it was given.
+// sweep: smoothing never returns a mesh worse than it was given. Last, a local max-min pass
+// (maxmin_* below) lifts the worst corners of the best state where the mean-ratio objective and
+// the untangling function, which both stop at or near det = 0, leave them just below zero.
 struct SmoothOptions {
   // Gauss-Seidel Laplacian sweeps before the optimiser (node to the mean of its edge
   // neighbours). Plain Laplacian can fold hexes near concave boundaries; the optimiser follows.
@@ -135,6 +137,7 @@ struct SmoothReport {
   bool converged = false;               // the optimiser stopped by the tolerance
   // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep,
   // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
+  // The max-min pass refines the state kept and leaves this as it was.
   uint8_t kept = 3;
   uint32_t maxmin_sweeps = 0;            // max-min sweeps done
   size_t maxmin_moves = 0, maxmin_evals = 0;  // moves, corner evaluations
