@@ -106,6 +106,14 @@ struct SmoothOptions {
   // (splitmix64), same acceptance: where the node-by-node search is stuck at a kink (the worst
   // corner balanced against another corner of the same node), moving several nodes at once is
   // not. The pass stops after maxmin_budget corner evaluations (a count of work, not seconds).
+  // Plantri survey (bench/survey.py, 74 surfaces, stc weave with pillow trials), before -> after
+  // the pass: 59 -> 62 meshes without an inverted hex, 38 -> 30 inverted hexes, median min
+  // scaled Jacobian 0.1275 -> 0.1295, worst -0.808 -> -0.735, pillow-trial smoothing 52.8 s ->
+  // 57.6 s in all (different machine loads). On the 15 surfaces still tangled, a budget of 2e8
+  // left 28 inverted instead of 30 for 85 s of trial smoothing instead of 37 s. What it cannot
+  // lift: c3_F14_00036's inverted corner has four input nodes (nothing may move), and the worst
+  // corners of c3_F12_00010, c3_F14_00012 and c3_F14_00037 tend to zero from below (-1e-6 to
+  // -1e-8) and stop there, which both searches, and the untangling function, reach but not cross.
   double maxmin_joint_threshold = 0.01;
   size_t maxmin_budget = 40000000;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
