@@ -36,7 +36,9 @@ namespace geom {
 // inverted corner could overflow) and accept any step that lowers their objective.
 // Whatever the phases do, the result is the best state seen (fewest inverted hexes, then the
 // highest min scaled Jacobian) among the input, the end of each phase and each untangling
-// sweep: smoothing never returns a mesh worse than it was given.
+// sweep: smoothing never returns a mesh worse than it was given. Last, a local max-min pass
+// (maxmin_* below) lifts the worst corners of the best state where the mean-ratio objective and
+// the untangling function, which both stop at or near det = 0, leave them just below zero.
 struct SmoothOptions {
   // Gauss-Seidel Laplacian sweeps before the optimiser (node to the mean of its edge
   // neighbours). Plain Laplacian can fold hexes near concave boundaries; the optimiser follows.
@@ -90,6 +92,30 @@ struct SmoothOptions {
   double restart_amplitude = 0.3;
   uint32_t restart_rings = 1;
   uint32_t restart_rounds = 6;  // untangling rounds of a restart (beta, beta / 5, ...)
+  // Local max-min, last, on the best state: sweeps over the free nodes of the hexes whose
+  // scaled Jacobian is below maxmin_threshold and of their maxmin_rings hex rings; each node
+  // moves alone to raise the min scaled Jacobian of the corners that depend on it (compass
+  // search, strict improvement, no positive corner may become inverted). The untangling
+  // function stops at its margin and leaves corners just above or below zero that no single
+  // node's untangling or mean-ratio step lifts; a max-min step does. 0 sweeps skips it.
+  uint32_t maxmin_sweeps = 200;
+  double maxmin_threshold = 0.1;
+  uint32_t maxmin_rings = 1;
+  // Then, in each sweep, the free nodes (not the sliding ones) of each hex below
+  // maxmin_joint_threshold move together along deterministic pseudo-random directions
+  // (splitmix64), same acceptance: where the node-by-node search is stuck at a kink (the worst
+  // corner balanced against another corner of the same node), moving several nodes at once is
+  // not. The pass stops after maxmin_budget corner evaluations (a count of work, not seconds).
+  // Plantri survey (bench/survey.py, 74 surfaces, stc weave with pillow trials), before -> after
+  // the pass: 59 -> 62 meshes without an inverted hex, 38 -> 30 inverted hexes, median min
+  // scaled Jacobian 0.1275 -> 0.1295, worst -0.808 -> -0.735, pillow-trial smoothing 52.8 s ->
+  // 57.6 s in all (different machine loads). On the 15 surfaces still tangled, a budget of 2e8
+  // left 28 inverted instead of 30 for 85 s of trial smoothing instead of 37 s. What it cannot
+  // lift: c3_F14_00036's inverted corner has four input nodes (nothing may move), and the worst
+  // corners of c3_F12_00010, c3_F14_00012 and c3_F14_00037 tend to zero from below (-1e-6 to
+  // -1e-8) and stop there, which both searches, and the untangling function, reach but not cross.
+  double maxmin_joint_threshold = 0.01;
+  size_t maxmin_budget = 40000000;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
@@ -119,7 +145,11 @@ struct SmoothReport {
   bool converged = false;               // the optimiser stopped by the tolerance
   // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep,
   // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
+  // The max-min pass refines the state kept and leaves this as it was.
   uint8_t kept = 3;
+  uint32_t maxmin_sweeps = 0;            // max-min sweeps done
+  size_t maxmin_moves = 0, maxmin_evals = 0;  // moves, corner evaluations
+  double maxmin_seconds = 0;
   double seconds = 0, laplacian_seconds = 0, untangle_seconds = 0, optimise_seconds = 0;
 };
 
