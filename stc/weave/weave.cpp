@@ -679,6 +679,7 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
+  double hex_signed_volume(uint32_t h) const;
   double hex_volume() const;
   Status search_close(bool wedges, bool* found, bool lazy = false);
   void trace_front() const;
@@ -854,26 +855,26 @@ Status Weaver::refresh_touched() {
   return Status::ok;
 }
 
-// STC_WEAVE_TRACE: where the front is, from the positions it gives its nodes: the volume of the
-// way's hexes (each from the mean edge vectors of its corners) against the enclosed volume,
-// the hexes of no positive volume, and the front corners outside the surface's bounding box.
-// Sum of the signed volumes of the current front's hexes (each the triple product of its mean
-// edge along each local axis), at the front's node positions.
+// The signed volume of hex h at the front's node positions: the triple product of its mean edge
+// along each local axis (corner pairs from the hex table).
+double Weaver::hex_signed_volume(uint32_t h) const {
+  Vec3 p[8];
+  for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
+  Vec3 ax[3] = {};
+  for (int e = 0; e < 12; ++e) {
+    const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
+    Vec3& t = ax[e / 4];
+    t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
+  }
+  const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
+  return x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
+         x.z * (y.x * z.y - y.y * z.x);
+}
+
+// Sum of the signed volumes of the current front's hexes.
 double Weaver::hex_volume() const {
   double vol = 0;
-  for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
-    Vec3 p[8];
-    for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
-    Vec3 ax[3] = {};
-    for (int e = 0; e < 12; ++e) {
-      const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
-      Vec3& t = ax[e / 4];
-      t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
-    }
-    const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
-    vol += x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
-           x.z * (y.x * z.y - y.y * z.x);
-  }
+  for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) vol += hex_signed_volume(h);
   return vol;
 }
 
@@ -922,23 +923,15 @@ void Weaver::trace_front() const {
   fprintf(stderr, "  layer: %s\n", refusal_name(f.check(Op{OpKind::layer, kNoDart}).refusal));
 }
 
+// STC_WEAVE_TRACE: where the front is, from the positions it gives its nodes: the volume of the
+// way's hexes (each from the mean edge vectors of its corners) against the enclosed volume,
+// the hexes of no positive volume, and the front corners outside the surface's bounding box.
 void Weaver::trace_geometry(uint32_t c) const {
   const SurfaceComponent& comp = info_.comps[c];
   double vol = 0;
   size_t flat = 0, outside = 0, corners = 0;
   for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
-    Vec3 p[8];
-    for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
-    // Mean of the four hex edges along each local axis (corner pairs from the hex table).
-    Vec3 ax[3] = {};
-    for (int e = 0; e < 12; ++e) {
-      const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
-      Vec3& t = ax[e / 4];
-      t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
-    }
-    const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
-    const double v = x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
-                     x.z * (y.x * z.y - y.y * z.x);
+    const double v = hex_signed_volume(h);
     vol += v;
     flat += v <= 0;
   }
