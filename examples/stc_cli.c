@@ -474,9 +474,11 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     if (smooth)
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "
              "\"iterations\": %u, \"untangle_iterations\": %u, \"kept\": \"%s\", "
-             "\"slide_nodes\": %zu, \"seconds\": %.6f}",
+             "\"slide_nodes\": %zu, \"maxmin_sweeps\": %u, \"maxmin_moves\": %zu, "
+             "\"seconds\": %.6f}",
              sr.min_scaled_jacobian_before, sr.inverted_before, sr.iterations,
-             sr.untangle_iterations, kept_name(sr.kept), sr.slide_nodes, sr.seconds);
+             sr.untangle_iterations, kept_name(sr.kept), sr.slide_nodes, sr.maxmin_sweeps,
+             sr.maxmin_moves, sr.seconds);
     printf(", \"pillow\": {\"mode\": \"%s\", \"layers\": %zu, \"hexes_before\": %zu, "
            "\"hexes_after\": %zu, \"boundary_bad_hexes\": %zu, \"trial_inverted\": %zu, "
            "\"trial_inverted_pillowed\": [%zu, %zu, %zu, %zu], \"trial_min_scaled_jacobian\": %.17g, "

@@ -855,6 +855,10 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
     }
     if (size >= offsetof(stc_smooth_report, slide_nodes) + sizeof report->slide_nodes)
       report->slide_nodes = r.slide_nodes;
+    if (size >= offsetof(stc_smooth_report, maxmin_moves) + sizeof report->maxmin_moves) {
+      report->maxmin_sweeps = r.maxmin_sweeps;
+      report->maxmin_moves = r.maxmin_moves;
+    }
   }
   return finish(ctx, Status::ok);
 }

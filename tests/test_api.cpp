@@ -324,6 +324,11 @@ TEST_CASE("stc_smooth: report sizes, the best state kept, errors leave the mesh 
   CHECK(r.untangle_iterations > 0);
   CHECK(r.kept >= 0);
   CHECK(r.kept <= 4);
+  // Hexes below scaled Jacobian 0.1 remain, so the max-min pass ran, and its moves are counted.
+  MESSAGE("max-min pass: " << r.maxmin_sweeps << " sweeps, " << r.maxmin_moves << " moves");
+  CHECK(r.min_scaled_jacobian_after < 0.1);
+  CHECK(r.maxmin_sweeps > 0);
+  CHECK(r.maxmin_sweeps <= 200);
   // Bad options: refused, the mesh stays where the first smoothing left it.
   REQUIRE(stc_get_nodes(ctx, xyz0.data(), info.nodes, &count) == STC_OK);
   stc_smooth_options bad;

@@ -103,12 +103,20 @@ typedef struct stc_smooth_report {
                                    untangling sweep, 3 the optimiser's end, 4 the optimiser's
                                    second run after untangling */
   size_t slide_nodes;           /* boundary nodes that slid on the input surface (below) */
+  /* Added after 0.2 (the max-min pass); a report whose struct_size ends before them is
+   * accepted, without them: */
+  uint32_t maxmin_sweeps;       /* sweeps of the max-min pass (0 when no hex is below scaled
+                                   Jacobian 0.1) */
+  size_t maxmin_moves;          /* node moves it kept: each raised the worst corner around the
+                                   moved nodes and inverted no corner that was positive */
 } stc_smooth_report;
 
 /* Moves the interior nodes of the current hex mesh (boundary nodes stay exactly where they are)
  * by Laplacian smoothing, then untangling and shape optimisation of the corner mean ratio, then,
  * if hexes are still inverted, untangling sweeps (Knupp's max(0, beta - det) per node) and the
- * optimiser again. The result is never worse than the input: the best state seen is kept.
+ * optimiser again; last, a max-min pass moves the nodes of the hexes below scaled Jacobian 0.1
+ * (one node, then a hex's nodes together) only where the worst corner around them rises, within
+ * a bounded count of work. The result is never worse than the input: the best state seen is kept.
  * When the current mesh comes from stc_weave and wedge resolution changed its boundary, the
  * boundary nodes that are not input nodes (their coordinates are no input node's) slide on the
  * input surface instead of staying put; input nodes stay exactly at their input coordinates.
