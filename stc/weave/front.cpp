@@ -1723,25 +1723,6 @@ void Front::debug_fold(Op op) const {
   fprintf(stderr, "\n");
 }
 
-int Front::debug_duplicate_face() const {
-  const uint32_t nh = static_cast<uint32_t>(hex_corners_.size());
-  for (uint32_t a = 0; a < nh * 6; ++a) {
-    NodeId x[4];
-    for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]);
-    int same = 0;
-    for (uint32_t b = 0; b < nh * 6; ++b) {
-      NodeId y[4];
-      for (int k = 0; k < 4; ++k) y[k] = find(hex_corners_[b / 6].n[hex::kFaceCorners[b % 6][k]]);
-      int hit = 0;
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) hit += x[i] == y[j];
-      same += hit == 4;
-    }
-    if (same >= 3) return int(a);
-  }
-  return -1;
-}
-
 bool Front::has_face_on_three_sides(Vec<unsigned __int128>& key, bool* answer) const {
   *answer = false;
   const size_t nf = 6 * hex_corners_.size();

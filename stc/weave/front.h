@@ -265,11 +265,9 @@ class Front {
   // by different orders of operations hash alike. The minimum over canonical starting darts.
   uint64_t canonical_hash(CanonScratch& cs) const;
   void debug_fold(Op op) const;
-  // Debug: a face (node set) on three or more sides of this front's hexes, or -1.
-  int debug_duplicate_face() const;
-  // Whether a face (node set, merges resolved) is on three or more sides of this front's hexes:
-  // debug_duplicate_face's answer by sorting (O(h log h)), for checking a search's closings.
-  // scratch is resized; false (no answer) when it cannot be.
+  // Whether a face (node set, merges resolved) is on three or more sides of this front's hexes,
+  // by sorting the sides' keys (O(h log h)): for checking a search's closings and for
+  // STC_WEAVE_DUPS. scratch is resized; false (no answer) when it cannot be.
   bool has_face_on_three_sides(Vec<unsigned __int128>& scratch, bool* answer) const;
 
   // Structural self-check of the front (twins, corners, edge records, orientation): for tests

@@ -22,7 +22,7 @@ namespace {
 
 // Developer knobs from the environment (STC_WEAVE_TRACE: log searches, closings and ways to
 // stderr; STC_WEAVE_VALIDATE_SEARCH: validate every search state; STC_WEAVE_DUPS: report
-// duplicate faces after each planned step; STC_WEAVE_STOP_STUCK: stop at the first stuck
+// a face on three hex sides after each step; STC_WEAVE_STOP_STUCK: stop at the first stuck
 // front), read once per process rather than on every step.
 struct Knobs {
   bool trace, validate_search, dups, stop_stuck;
@@ -1028,11 +1028,7 @@ Status Weaver::search_components(bool* progress) {
       fprintf(stderr, "component %u of %u (%u quads): %s\n", k + 1, comps, size,
               found ? "closed" : partial ? "smaller" : "stuck");
     if (!found && !partial) continue;
-    for (const Op& o : plan_) {
-      STC_TRY(step(o));
-      if (knobs().dups && front_.debug_duplicate_face() >= 0)
-        fprintf(stderr, "duplicate face after %s at dart %u (component search)\n", op_name(o.kind), o.dart);
-    }
+    for (const Op& o : plan_) STC_TRY(step(o));
     STC_TRY(refresh_touched());
     *progress = true;
   }
@@ -1500,7 +1496,7 @@ Status Weaver::weave_volume(uint32_t c) {
           // it is (weave_failed) rather than as an invalid result.
           STC_TRY(extract_volume(front_, out_));
           Diag dc;
-          Status sc = front_.wedges().empty() ? build_dual(trial_, dc) : build_wedge_dual(trial_, dc);
+          Status sc = build_wedge_dual(trial_, dc);  // build_dual when there is no wedge
           if (sc == Status::ok)
             sc = front_.wedges().empty() ? check_stc(trial_, kCheckStrict, dc) : check_wedge_state(trial_, dc);
           if (sc == Status::out_of_memory) return d_.fail(sc, "out of memory: %s", dc.message());
@@ -1554,11 +1550,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     STC_TRY(search_close(false, &found));
     if (!found && opt_.allow_wedges) STC_TRY(search_close(true, &found));
     if (found)
-      for (const Op& o : plan_) {
-        STC_TRY(step(o));
-        if (knobs().dups && front_.debug_duplicate_face() >= 0)
-          fprintf(stderr, "duplicate face after %s at dart %u\n", op_name(o.kind), o.dart);
-      }
+      for (const Op& o : plan_) STC_TRY(step(o));
     if (found && opt_.resolve && front_.num_front_quads() == 0) {
       closed_rank_ = search_.best_rank;
       closed_by_start_ = true;
@@ -1669,11 +1661,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         if (partial && !filled) ++searches_left;
         if (knobs().trace && partial)
           fprintf(stderr, "partial: %zu ops from front %zu\n", plan_.size(), front_.num_front_quads());
-        for (const Op& o : plan_) {
-          STC_TRY(step(o));
-          if (filled && knobs().dups && front_.debug_duplicate_face() >= 0)
-            fprintf(stderr, "duplicate face after %s at dart %u (fill search)\n", op_name(o.kind), o.dart);
-        }
+        for (const Op& o : plan_) STC_TRY(step(o));
         if (found && opt_.resolve && front_.num_front_quads() == 0)
           closed_rank_ = search_.best_rank;
         STC_TRY(refresh_touched());

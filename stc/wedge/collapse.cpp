@@ -605,6 +605,26 @@ void remove_quad(Stc& s, QuadId q) {
   (void)s.quad_link.resize(last);
 }
 
+namespace {
+
+// Removes the valid quads of qs[0..n), highest id first (remove_quad moves the last quad into
+// the freed slot, so the lower ids stay valid), each one's link cleared first. Sorts qs.
+void remove_quads(Stc& s, QuadId* qs, size_t n) {
+  for (size_t a = 1; a < n; ++a)
+    for (size_t b = a; b > 0 && qs[b - 1] < qs[b]; --b) {
+      const QuadId t = qs[b];
+      qs[b] = qs[b - 1];
+      qs[b - 1] = t;
+    }
+  for (size_t k = 0; k < n; ++k)
+    if (qs[k].valid()) {
+      s.quad_link[qs[k]] = HalfFaceId();
+      remove_quad(s, qs[k]);
+    }
+}
+
+}  // namespace
+
 Status append_quad(Stc& s, const Quad4& q, HalfFaceId side, QuadId* out, Diag& d) {
   QuadId id;
   const Quad4 qd = q;  // q may be an element of quad_nodes
@@ -982,15 +1002,9 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
     s.node_xyz[keep] = merged_position(s, surf, keep, drop);
     merge_nodes(s, keep, drop);
   }
-  // Folded quads go, the higher id first (remove_quad moves the last quad).
-  QuadId q0 = qa, q1 = qb;
-  if (q0.valid() && q1.valid() && q0 < q1) {
-    const QuadId t = q0;
-    q0 = q1;
-    q1 = t;
-  }
-  if (q0.valid()) remove_quad(s, q0);
-  if (q1.valid()) remove_quad(s, q1);
+  // Folded quads go.
+  QuadId folded[2] = {qa, qb};
+  remove_quads(s, folded, 2);
   Status st = Status::ok;
   int made = 0;
   if (ha.valid()) st = mark_new_wedge(s, ha, local_face(lbase.half_face()), &made, step, d);
@@ -1281,20 +1295,11 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
     merge_nodes(s, u, v);
     surf[u.idx()] = surf[u.idx()] | surf[v.idx()];
   }
-  // Surface bases: their quads go (the higher id first: remove_quad moves the last quad).
+  // Surface bases: their quads go.
   QuadId qs[2];
   for (int i = 0; i < 2; ++i)
     if (ly[i].is_quad()) qs[i] = ly[i].quad();
-  if (qs[0].valid() && qs[1].valid() && qs[0] < qs[1]) {
-    const QuadId t = qs[0];
-    qs[0] = qs[1];
-    qs[1] = t;
-  }
-  for (int i = 0; i < 2; ++i)
-    if (qs[i].valid()) {
-      s.quad_link[qs[i]] = HalfFaceId();
-      remove_quad(s, qs[i]);
-    }
+  remove_quads(s, qs, 2);
   // Interior bases: the previous hex becomes the wedge (step.next, then step.second).
   Status st = Status::ok;
   int made = 0;
@@ -1574,21 +1579,12 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
     for (size_t j = 0; j < i; ++j)
       if (to[j] == v) to[j] = u;
   }
-  // Surface bases lose their quads (the higher ids first); interior ones open the next wedge.
+  // Surface bases lose their quads; interior ones open the next wedge.
   QuadId qs[kMax];
   size_t nq = 0;
   for (size_t i = 0; i < n; ++i)
     if (ly[i].is_quad()) qs[nq++] = ly[i].quad();
-  for (size_t a = 1; a < nq; ++a)
-    for (size_t b = a; b > 0 && qs[b - 1] < qs[b]; --b) {
-      const QuadId t = qs[b];
-      qs[b] = qs[b - 1];
-      qs[b - 1] = t;
-    }
-  for (size_t k = 0; k < nq; ++k) {
-    s.quad_link[qs[k]] = HalfFaceId();
-    remove_quad(s, qs[k]);
-  }
+  remove_quads(s, qs, nq);
   Status st = Status::ok;
   int made = 0;
   for (size_t i = 0; i < n && st == Status::ok; ++i) {
