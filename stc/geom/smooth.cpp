@@ -66,6 +66,25 @@ inline void cross(const double* a, const double* b, double* o) {
 }
 inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+// Scaled Jacobian of the corner spanned by the rows of A (-1 when an edge has no length).
+inline double corner_sj(const double A[3][3]) {
+  double C[3];
+  cross(A[0], A[1], C);
+  const double det = dot(C, A[2]);
+  const double nn = std::sqrt(dot(A[0], A[0]) * dot(A[1], A[1]) * dot(A[2], A[2]));
+  return nn > 0 ? det / nn : -1.0;
+}
+
+// The next value of splitmix64 from state st, as a double in [-1, 1): the restarts' and the
+// joint max-min's deterministic directions.
+inline double splitmix_signed(uint64_t& st) {
+  uint64_t z = (st += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return 2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0;
+}
+
 // Min corner determinant of the patch at x = 0 (decides between untangling and optimising).
 double min_det_at_origin(const Tet* tets, size_t n) {
   double lo = INFINITY;
@@ -349,38 +368,46 @@ struct Smoother {
   void shake(uint32_t restart, double amplitude, uint32_t rings) {
     const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
     Vec<uint8_t> near(m.xyz.raw().alloc());
-    if (!near.assign(nn, 0u)) return;  // no memory: no restart, not an error
-    for (HexId h : m.hexes.ids()) {
-      Vec3 p[8];
-      hex_points(m, h, p);
-      if (hex_scaled_jacobian(p) <= 0)
-        for (int c = 0; c < 8; ++c) near[m.hexes[h].n[c].idx()] = 1;
-    }
-    for (uint32_t ring = 0; ring < rings; ++ring) {
-      for (HexId h : m.hexes.ids()) {
-        bool any = false;
-        for (int c = 0; c < 8; ++c) any |= near[m.hexes[h].n[c].idx()] == 1;
-        if (any)
-          for (int c = 0; c < 8; ++c)
-            if (!near[m.hexes[h].n[c].idx()]) near[m.hexes[h].n[c].idx()] = 2;
-      }
-      for (uint32_t v = 0; v < nn; ++v) near[v] = near[v] ? 1 : 0;
-    }
+    size_t inverted = 0;
+    if (!mark_near(near, rings, [](double sj) { return sj <= 0; }, &inverted))
+      return;  // no memory: no restart, not an error
     for (uint32_t v = 0; v < nn; ++v) {
       if (!near[v] || !free_node(v) || sliding(v)) continue;
       const double L = edge_scale(v);
       if (!(L > 0)) continue;
       uint64_t st = (uint64_t(restart) << 32) ^ v;
       double x[3];
-      for (int k = 0; k < 3; ++k) {
-        uint64_t z = (st += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        x[k] = amplitude * (2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0);
-      }
+      for (int k = 0; k < 3; ++k) x[k] = amplitude * splitmix_signed(st);
       place(v, L, x);
     }
+  }
+
+  // mark[v] = 1 for the nodes of the hexes whose scaled Jacobian satisfies bad, and of `rings`
+  // rings of hexes around them, else 0; *nbad counts those hexes. False when mark cannot be
+  // sized (no memory).
+  template <class Bad>
+  bool mark_near(Vec<uint8_t>& mark, uint32_t rings, Bad bad, size_t* nbad) const {
+    const uint32_t nn = static_cast<uint32_t>(m.xyz.size());
+    *nbad = 0;
+    if (!mark.assign(nn, 0u)) return false;
+    for (HexId h : m.hexes.ids()) {
+      Vec3 p[8];
+      hex_points(m, h, p);
+      if (!bad(hex_scaled_jacobian(p))) continue;
+      ++*nbad;
+      for (int c = 0; c < 8; ++c) mark[m.hexes[h].n[c].idx()] = 1;
+    }
+    for (uint32_t ring = 0; ring < rings; ++ring) {
+      for (HexId h : m.hexes.ids()) {
+        bool any = false;
+        for (int c = 0; c < 8; ++c) any |= mark[m.hexes[h].n[c].idx()] == 1;
+        if (any)
+          for (int c = 0; c < 8; ++c)
+            if (!mark[m.hexes[h].n[c].idx()]) mark[m.hexes[h].n[c].idx()] = 2;
+      }
+      for (uint32_t v = 0; v < nn; ++v) mark[v] = mark[v] ? 1 : 0;
+    }
+    return true;
   }
 
   void place(uint32_t v, double L, const double x[3]) {
@@ -552,11 +579,7 @@ struct Smoother {
       double A[3][3];
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) A[i][k] = T.c[i][k] + (T.role < 0 ? -x[k] : (i == T.role ? x[k] : 0.0));
-      double C[3];
-      cross(A[0], A[1], C);
-      const double det = dot(C, A[2]);
-      const double nn = std::sqrt(dot(A[0], A[0]) * dot(A[1], A[1]) * dot(A[2], A[2]));
-      const double sj = nn > 0 ? det / nn : -1.0;
+      const double sj = corner_sj(A);
       if (pos0 && pos0[t] && !(sj > 0)) *lost = true;
       lo = sj < lo ? sj : lo;
     }
@@ -587,14 +610,7 @@ struct Smoother {
       bool lost = false;
       // pos0 is filled by a first pass with no reference.
       double best = star_min_sj(zero, nullptr, &lost);
-      for (size_t t = 0; t < tets.size(); ++t) {
-        const Tet& T = tets[t];
-        double C[3];
-        cross(T.c[0], T.c[1], C);
-        const double det = dot(C, T.c[2]);
-        const double n3 = std::sqrt(dot(T.c[0], T.c[0]) * dot(T.c[1], T.c[1]) * dot(T.c[2], T.c[2]));
-        pos0[t] = n3 > 0 && det / n3 > 0;
-      }
+      for (size_t t = 0; t < tets.size(); ++t) pos0[t] = corner_sj(tets[t].c) > 0;
       const bool slides = sliding(v);
       double dirs[14][3];
       int nd = 0;
@@ -693,13 +709,7 @@ struct Smoother {
       for (int k = 0; k < 24 && !improved; ++k) {
         double dir[8][3];
         for (int i = 0; i < nr; ++i)
-          for (int j = 0; j < 3; ++j) {
-            uint64_t z = (st += 0x9e3779b97f4a7c15ull);
-            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-            z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-            z ^= z >> 31;
-            dir[i][j] = 2.0 * (double(z >> 11) * 0x1.0p-53) - 1.0;
-          }
+          for (int j = 0; j < 3; ++j) dir[i][j] = splitmix_signed(st);
         for (int sg = -1; sg <= 1 && !improved; sg += 2) {
           for (int i = 0; i < nr; ++i) {
             const double a = sg * step * Ls[i];
@@ -1022,28 +1032,13 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     if (!best_is_current) (void)m.xyz.copy_from(best);
     const Clock::time_point tm = Clock::now();
     Vec<uint8_t> cand(m.xyz.raw().alloc()), pos0(m.xyz.raw().alloc());
-    if (cand.resize(m.xyz.size()) && pos0.reserve(4u * 64u)) {
+    const double below = o.maxmin_threshold;
+    if (pos0.reserve(4u * 64u)) {
       for (uint32_t sw = 0; sw < o.maxmin_sweeps; ++sw) {
-        for (uint32_t v = 0; v < m.xyz.size(); ++v) cand[v] = 0;
         size_t any = 0;
-        for (HexId h : m.hexes.ids()) {
-          Vec3 p[8];
-          hex_points(m, h, p);
-          if (!(hex_scaled_jacobian(p) < o.maxmin_threshold)) continue;
-          ++any;
-          for (int c = 0; c < 8; ++c) cand[m.hexes[h].n[c].idx()] = 1;
-        }
-        if (!any) break;
-        for (uint32_t ring = 0; ring < o.maxmin_rings; ++ring) {
-          for (HexId h : m.hexes.ids()) {
-            bool hit = false;
-            for (int c = 0; c < 8; ++c) hit |= cand[m.hexes[h].n[c].idx()] == 1;
-            if (hit)
-              for (int c = 0; c < 8; ++c)
-                if (!cand[m.hexes[h].n[c].idx()]) cand[m.hexes[h].n[c].idx()] = 2;
-          }
-          for (uint32_t v = 0; v < m.xyz.size(); ++v) cand[v] = cand[v] ? 1 : 0;
-        }
+        if (!s.mark_near(cand, o.maxmin_rings, [below](double sj) { return sj < below; }, &any) ||
+            !any)
+          break;
         ++r.maxmin_sweeps;
         if (r.maxmin_evals >= o.maxmin_budget) break;
         size_t moved = s.maxmin_sweep(cand, pos0, &r.maxmin_evals, o.maxmin_budget, &r.slide_moves);
