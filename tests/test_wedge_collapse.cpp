@@ -316,3 +316,34 @@ TEST_CASE("collapse: a surface quad without the kept corner is refused, nothing 
   CHECK(std::string(d.message()) == want);
   CHECK(before.same_as(s));
 }
+
+TEST_CASE("check_wedge_state: a mesh edge on two 2-cells away from the wedge is refused") {
+  Stc s;
+  build_box(s);
+  Log log;
+  log.print = false;
+  WedgeOptions o = opts(log);
+  Diag d;
+  WedgeStep st;
+  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
+  REQUIRE(count_wedge_hexes(s) == 1);
+  REQUIRE_OK(check_wedge_state(s, d));
+  // Interior node (1,2,2) replaced by (3,2,2), below the wedge: the edge (2,2,2)-(3,2,2) is now
+  // held by the four hexes at i = 2 and, apart from them, by the four at i = 1: two 2-cells.
+  const NodeId a = box_node(2, 2, 2), b = box_node(3, 2, 2), c = box_node(1, 2, 2);
+  for (HexId h : s.hex_nodes.ids())
+    for (NodeId& n : s.hex_nodes[h].n)
+      if (n == c) n = b;
+  for (QuadId q : s.quad_nodes.ids())
+    for (NodeId& n : s.quad_nodes[q].n)
+      if (n == c) n = b;
+  REQUIRE_OK(build_wedge_dual(s, d));
+  const Status v = check_wedge_state(s, d);
+  CHECK(v == Status::invalid_stc);
+  char want[160];
+  snprintf(want, sizeof want,
+           "invariant 'two-cell-distinct' broken: the mesh edge %u-%u is on two 2-cells and is "
+           "no wedge's blade edge",
+           a.idx() + 1, b.idx() + 1);
+  CHECK(std::string(d.message()) == want);
+}

@@ -2,6 +2,7 @@
 // base chord one hex at a time until the surface, with the loop cases of Figure 14, and pairs and
 // knots of wedges glued to each other collapsed at once; plus the wedge description, the
 // validator of states holding wedges, and the surgery primitives.
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -460,6 +461,27 @@ Status check_wedge_state(const Stc& s, Diag& d) {
                     "invariant 'wedge-two-cell' broken: 2-cell %u (nodes %u-%u) ends on an open "
                     "link but is no wedge's blade edge",
                     e.idx() + 1, D.edge_a[e].idx() + 1, D.edge_b[e].idx() + 1);
+  }
+  // two-cell-distinct, which check_stc skips when wedges exist: a mesh edge is on one 2-cell,
+  // except a wedge's blade edge, which its z face shows twice (the fold joins the two).
+  {
+    Vec<uint64_t> pairs(s.alloc());
+    if (!pairs.resize(D.num_edges())) return d.fail(Status::out_of_memory, "out of memory");
+    for (EdgeId e : D.edge_a.ids()) {
+      const uint32_t a = D.edge_a[e].idx(), b = D.edge_b[e].idx();
+      pairs[e.idx()] = a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+    }
+    std::sort(pairs.data(), pairs.data() + pairs.size());
+    for (size_t i = 1; i < pairs.size(); ++i) {
+      if (pairs[i] != pairs[i - 1]) continue;
+      bool blade = false;
+      for (uint64_t b : blades) blade |= b == pairs[i];
+      if (!blade)
+        return d.fail(Status::invalid_stc,
+                      "invariant 'two-cell-distinct' broken: the mesh edge %u-%u is on two "
+                      "2-cells and is no wedge's blade edge",
+                      uint32_t(pairs[i] >> 32) + 1, uint32_t(pairs[i]) + 1);
+    }
   }
   // Vertex links away from the wedge faces (check_stc's finished-mode rule): the hex corners at
   // a node connected through faces at the node, and 2 chi(link) = 4 (sphere) or 2 (disk).

@@ -63,9 +63,10 @@ Status build_wedge_dual(Stc& s, Diag& d);
 // of wedges, so this runs check_stc(kCheckPartial) and then checks that everything the partial
 // mode lets pass is explained by a wedge: every open link is the z face of a wedge hex (whose
 // only repeated corners are its apex), every surface quad is on a hex, every loop is closed,
-// every chord with an open end ends at a wedge, every open 2-cell chain holds a blade edge, and
-// the vertex link of every node not on a wedge's z face is a sphere or a disk. Without wedges it
-// is check_stc(s, 0, d). Needs s.dual_valid (from build_wedge_dual).
+// every chord with an open end ends at a wedge, every open 2-cell chain holds a blade edge, no
+// mesh edge but a blade edge is on two 2-cells, and the vertex link of every node not on a
+// wedge's z face is a sphere or a disk. Without wedges it is check_stc(s, 0, d). Needs
+// s.dual_valid (from build_wedge_dual).
 Status check_wedge_state(const Stc& s, Diag& d);
 
 // ---- Surgery primitives on the primal core ------------------------------------------------------
