@@ -1,7 +1,7 @@
 // The fill way (issue 4): bentrod_coarse, which none of the three usual ways closes, is closed by
 // the fourth (the search at every step once the hexes fill the volume, one front component at
-// a time) into a validated STC (with wedges that do not resolve yet), the same twice; a box
-// never reaches that way.
+// a time) into a validated STC (with wedges that do not resolve yet), the same twice, and, with
+// closings tested, the same closing after one trial; a box never reaches that way.
 #include <doctest/doctest.h>
 
 #include <cstring>
@@ -21,21 +21,30 @@ namespace {
 
 const std::string kGmsh = STC_SHARED_DIR "/surfaces/gmsh/";
 
+// Reads bentrod_coarse into m; false (with the reason) when the file is absent or the build is
+// a debug one: about 6 s of Release CPU per weave, ~50x that unoptimised, so the sanitizer run
+// would spend many minutes here and the fill way is woven by the Release suite only (as the
+// gmsh survey).
+bool read_bentrod_coarse(Mesh& m) {
+  Diag d;
+  if (read_obj((kGmsh + "bentrod_coarse.obj").c_str(), m, d) != Status::ok) {
+    MESSAGE("../shared/surfaces/gmsh/bentrod_coarse.obj not found: skipped");
+    return false;
+  }
+#ifndef NDEBUG
+  MESSAGE("debug build: the fill way on bentrod_coarse is woven by the Release suite only");
+  return false;
+#else
+  return true;
+#endif
+}
+
 }  // namespace
 
 TEST_CASE("fill way: bentrod_coarse closes into a validated STC with wedges, deterministically") {
   Mesh m;
+  if (!read_bentrod_coarse(m)) return;
   Diag d;
-  if (read_obj((kGmsh + "bentrod_coarse.obj").c_str(), m, d) != Status::ok) {
-    MESSAGE("../shared/surfaces/gmsh/bentrod_coarse.obj not found: skipped");
-    return;
-  }
-#ifndef NDEBUG
-  // About 12 s of Release CPU per weave, ~50x that unoptimised: the sanitizer run would spend
-  // 20 minutes here, so the fill way is woven by the Release suite only (as the gmsh survey).
-  MESSAGE("debug build: the fill way on bentrod_coarse is woven by the Release suite only");
-  return;
-#endif
   WeaveOptions o;  // no closing trials: the first closing
   Stc a, b;
   WeaveReport ra, rb;
@@ -55,6 +64,30 @@ TEST_CASE("fill way: bentrod_coarse closes into a validated STC with wedges, det
   REQUIRE(a.node_xyz.size() == b.node_xyz.size());
   CHECK(memcmp(a.hex_nodes.data(), b.hex_nodes.data(), a.hex_nodes.size() * sizeof(Hex8)) == 0);
   CHECK(memcmp(a.node_xyz.data(), b.node_xyz.data(), a.node_xyz.size() * sizeof(Vec3)) == 0);
+}
+
+// With closings tested (WeaveOptions::resolve) the fill way tests its first closing only and
+// keeps it (a trial of its hundreds of hexes costs seconds; sphere_fine tested three of 947
+// hexes, the first kept): the same volume as without tests, one trial at most.
+TEST_CASE("fill way: with closings tested, bentrod_coarse keeps the first closing after one trial") {
+  Mesh m;
+  if (!read_bentrod_coarse(m)) return;
+  Diag d;
+  ResolveOptions ro;
+  WeaveOptions tested;
+  tested.resolve = &ro;
+  const WeaveOptions plain;
+  Stc a, b;
+  WeaveReport ra, rb;
+  REQUIRE_OK(weave(m, tested, a, ra, d));
+  REQUIRE_OK(weave(m, plain, b, rb, d));
+  CHECK(ra.fill_volumes == 1);
+  CHECK(ra.closings_tested <= 1);
+  CHECK(ra.closing_kinds[0] + ra.closing_kinds[1] + ra.closing_kinds[2] + ra.closing_kinds[3] == 1);
+  REQUIRE(a.hex_nodes.size() == b.hex_nodes.size());
+  CHECK(memcmp(a.hex_nodes.data(), b.hex_nodes.data(), a.hex_nodes.size() * sizeof(Hex8)) == 0);
+  CHECK(ra.wedges == rb.wedges);
+  REQUIRE_OK(check_wedge_state(a, d));
 }
 
 TEST_CASE("fill way: a box is woven by the first way into its grid") {

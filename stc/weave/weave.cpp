@@ -340,8 +340,9 @@ constexpr size_t kVal2Weight = 4;
 class FrontSearch {
  public:
   explicit FrontSearch(Alloc& a)
-      : alloc_(a), nodes_(a), heap_(a), table_(a), root_(a), cur_(a), child_(a), cs_(a), ops_(a),
-        path_(a), cand_(a) {}
+      : alloc_(a), nodes_(a), heap_(a), table_(a), root_(a), cur_(a), child_(a),
+        cache_{Front(a), Front(a), Front(a), Front(a), Front(a), Front(a), Front(a), Front(a)},
+        cs_(a), ops_(a), path_(a), cand_(a) {}
 
   struct Limits {
     uint32_t budget = 0;      // states expanded at most
@@ -478,6 +479,8 @@ class FrontSearch {
     best_rank = -1;
     nodes_.clear();
     heap_.clear();
+    for (uint32_t& c : cache_state_) c = kNone;  // the states of the last run
+    cache_next_ = 0;
     STC_TRY(root_.copy_from(root, d));
     frozen_ = lim.frozen;
     frozen_quads_ = 0;
@@ -607,11 +610,28 @@ class FrontSearch {
     return Status::ok;
   }
 
+  // Builds state s in f: from its nearest ancestor (itself included) among the cached fronts,
+  // else from the root, applying the operations of the path below it; then caches s. A front
+  // is a pure function of its path (copy_from copies every column, apply reads no history), so
+  // the result is the same front as a replay from the root, bit for bit.
   Status replay(uint32_t s, Front& f, Diag& d) {
-    if (path_to(s) != Status::ok) return oom(d);
-    STC_TRY(f.copy_from(root_, d));
+    path_.clear();
+    int slot = -1;
+    for (uint32_t x = s;; x = nodes_[x].parent) {
+      for (int k = 0; k < kCacheSlots && slot < 0; ++k)
+        if (cache_state_[k] == x) slot = k;
+      if (slot >= 0 || nodes_[x].parent == kNone) break;
+      if (!path_.push_back(nodes_[x].op)) return oom(d);
+    }
+    STC_TRY(f.copy_from(slot >= 0 ? cache_[slot] : root_, d));
     for (size_t k = path_.size(); k-- > 0;) STC_TRY(f.apply(path_[k], nullptr, d));
     f.touched().clear();
+    if (slot >= 0 && path_.empty()) return Status::ok;  // cached already
+    // Round robin: best-first takes the children of recent states next.
+    const int k = cache_next_;
+    cache_next_ = (cache_next_ + 1) % kCacheSlots;
+    Diag dc;  // a copy that fails leaves the slot empty: the cache only saves work
+    cache_state_[k] = cache_[k].copy_from(f, dc) == Status::ok ? s : kNone;
     return Status::ok;
   }
 
@@ -644,6 +664,12 @@ class FrontSearch {
   Vec<uint64_t> table_;
   size_t used_ = 0;
   Front root_, cur_, child_;
+  // Fronts of the last states replayed (replay): a state's path (tens of operations on the
+  // fill way's fronts, each planned again by apply) is mostly replayed from its parent's.
+  static constexpr int kCacheSlots = 8;
+  Front cache_[kCacheSlots];
+  uint32_t cache_state_[kCacheSlots] = {kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone};
+  int cache_next_ = 0;
   CanonScratch cs_;
   Vec<Op> ops_, path_, cand_;
   const size_t* expanded_ = nullptr;
@@ -1164,7 +1190,12 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
     *stop = true;
     return Status::ok;
   }
-  return test_volume(&path, rank);
+  STC_TRY(test_volume(&path, rank));
+  // The fill way keeps its first closing: a trial of its hundreds of hexes and tens of wedges
+  // costs seconds, and its search's later closings are the same volume but for a few hexes
+  // (sphere_fine: two more trials of 947 hexes, 36 wedges, none resolving, the first kept).
+  if (fill_way_) *stop = true;
+  return Status::ok;
 }
 
 // Rank 0 when the wedge-free volume closed by front_ and out_ after `path` passes the strict
@@ -1646,7 +1677,13 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       // (without wedges first); a small one gets the full search with wedges.
       const bool stepping = front_.num_front_quads() > kStepFront;
       if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
-      if (!found && !partial && opt_.allow_wedges &&
+      // The fill way's front in several components goes to the search of each alone: the
+      // search of the whole with wedges (the product of their states) did not close one there
+      // (sphere_fine: 4 of 4, 20000 states each).
+      uint32_t comps = 1;
+      if (!found && !partial && filled && front_.num_front_quads() <= opt_.search_max_front)
+        STC_TRY(label_components(&comps));
+      if (!found && !partial && opt_.allow_wedges && comps < 2 &&
           front_.num_front_quads() <= opt_.search_max_front) {
         STC_TRY(search_close(true, &found, true));
         if (!found && stepping) STC_TRY(search_.partial_path(plan_, &partial, d_));
