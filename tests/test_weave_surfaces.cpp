@@ -163,23 +163,32 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
   survey(files, "gmsh", 20.0);
 }
 
+// Reads ../shared/surfaces/gmsh/NAME.obj into m; false (with the reason) when it is absent or
+// the build is a debug one (the gmsh surfaces are woven by the Release suite only).
+static bool read_gmsh(const char* name, stc::Mesh& m) {
+  const std::string path = STC_SHARED_DIR "/surfaces/gmsh/" + std::string(name) + ".obj";
+  stc::Diag d;
+  if (stc::read_obj(path.c_str(), m, d) != stc::Status::ok) {
+    MESSAGE("skipped: " << path << " is absent");
+    return false;
+  }
+#ifndef NDEBUG
+  MESSAGE("debug build: the gmsh surfaces are woven by the Release suite only");
+  return false;
+#else
+  return true;
+#endif
+}
+
 // bentrod_coarse: the three usual ways do not close it (their fronts leave the volume: at 800
 // hexes half of the front's corners lie outside the surface's bounding box). Each ends at its
 // bound on hexes, four times the volume's estimate and surface quads (3372), within seconds of
 // CPU instead of running into the caller's time limit (before: the last way went on towards
 // 137000 operations); the fill way then closes it (issue 4), still within the guard.
 TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, and the fill way closes it") {
-  const std::string path = STC_SHARED_DIR "/surfaces/gmsh/bentrod_coarse.obj";
   stc::Mesh m;
+  if (!read_gmsh("bentrod_coarse", m)) return;
   stc::Diag d;
-  if (stc::read_obj(path.c_str(), m, d) != stc::Status::ok) {
-    MESSAGE("skipped: " << path << " is absent");
-    return;
-  }
-#ifndef NDEBUG
-  MESSAGE("debug build: the gmsh surfaces are woven by the Release suite only");
-  return;
-#endif
   stc::WeaveOptions opt;
   opt.max_seconds = 300;  // a guard only: the bounds on hexes end the three ways long before
   stc::Stc s;
@@ -190,6 +199,31 @@ TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, 
   CHECK(st == stc::Status::ok);  // not limit_exceeded
   CHECK(rep.fill_volumes == 1);
   CHECK(s.hex_nodes.size() == rep.hexes);
+}
+
+// bentrod_fine (issue 4) does not close yet: the fill way reaches the fill with a front of about
+// 2772 quads, past its bound (kFillMaxFront), and gives up. The weave must end by its bounds,
+// not the caller's time limit (about 5 s of Release CPU), and a closing, once one is found,
+// must be a validated STC.
+TEST_CASE("bentrod_fine: the weave ends by its bounds, and a closing would be validated") {
+  stc::Mesh m;
+  if (!read_gmsh("bentrod_fine", m)) return;
+  stc::Diag d;
+  stc::WeaveOptions opt;
+  opt.max_seconds = 600;  // a guard only
+  stc::Stc s;
+  stc::WeaveReport rep;
+  const stc::Status st = stc::weave(m, opt, s, rep, d);
+  MESSAGE(std::string(stc::status_name(st)) << ": " << d.message());
+  CHECK((st == stc::Status::ok || st == stc::Status::weave_failed));
+  if (st == stc::Status::ok) {
+    CHECK(rep.volumes == 1);
+    CHECK(s.hex_nodes.size() == rep.hexes);
+    for (stc::QuadId q : s.quad_nodes.ids()) CHECK(s.quad_link[q].valid());
+    CHECK(stc::check_wedge_state(s, d) == stc::Status::ok);
+  } else {
+    CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
+  }
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {
