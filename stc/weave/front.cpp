@@ -27,7 +27,7 @@ inline double len(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline uint32_t qd(uint32_t q, uint32_t i) { return 4 * q + (i & 3); }
 
 // Corner pairs of the 12 hex edges.
-inline int ec(int e, int s) { return hex::kEdgeCorners[e][s]; }
+constexpr int ec(int e, int s) { return hex::kEdgeCorners[e][s]; }
 
 }  // namespace
 
@@ -294,7 +294,7 @@ bool Front::node_has_corner(NodeId v, uint32_t dart) const {
 namespace {
 
 // What effect_of_hex needs of a placement's pattern (which faces it covers, which corners are
-// new), derived once from the hex table: the covered faces, the edges with old endpoints and
+// new), derived from the hex table at compile time: the covered faces, the edges with old endpoints and
 // how many covered faces hold each, and the uncovered faces whose four edges are old.
 struct HexShape {
   uint8_t cover_mask = 0, fresh_mask = 0;
@@ -304,50 +304,53 @@ struct HexShape {
   uint8_t face[6];
 };
 
-void make_shape(uint8_t cover_mask, uint8_t fresh_mask, HexShape& s) {
-  s = HexShape{};
+constexpr HexShape make_shape(uint8_t cover_mask, uint8_t fresh_mask) {
+  HexShape s{};
   s.cover_mask = cover_mask;
   s.fresh_mask = fresh_mask;
-  const auto covered = [&](int f) { return (cover_mask >> f) & 1; };
-  const auto fresh = [&](int c) { return (fresh_mask >> c) & 1; };
+  int held[12] = {};
   for (int f = 0; f < 6; ++f)
-    if (covered(f)) s.cover[s.ncover++] = uint8_t(f);
-  int held[12];
+    if ((cover_mask >> f) & 1) s.cover[s.ncover++] = uint8_t(f);
   for (int e = 0; e < 12; ++e) {
-    held[e] = covered(hex::kEdgeFaces[e][0]) + covered(hex::kEdgeFaces[e][1]);
-    if (fresh(ec(e, 0)) || fresh(ec(e, 1))) continue;
+    held[e] = ((cover_mask >> hex::kEdgeFaces[e][0]) & 1) + ((cover_mask >> hex::kEdgeFaces[e][1]) & 1);
+    if (((fresh_mask >> ec(e, 0)) & 1) || ((fresh_mask >> ec(e, 1)) & 1)) continue;
     s.edge[s.nedges] = uint8_t(e);
     s.held[s.nedges++] = uint8_t(held[e]);
   }
   for (int f = 0; f < 6; ++f) {
-    if (covered(f)) continue;
+    if ((cover_mask >> f) & 1) continue;
     bool all_old = true;
     for (int k = 0; k < 4; ++k) {
       const int e = hex::kFaceEdges[f][k];
-      all_old &= held[e] > 0 && !fresh(ec(e, 0)) && !fresh(ec(e, 1));
+      all_old = all_old && held[e] > 0 && !((fresh_mask >> ec(e, 0)) & 1) &&
+                !((fresh_mask >> ec(e, 1)) & 1);
     }
     if (all_old) s.face[s.nfaces++] = uint8_t(f);
   }
+  return s;
 }
 
-// The patterns plan_hex makes, one per kind (cover mask by local face, fresh mask by corner).
-struct ShapeTable {
-  HexShape kind[kOpKinds];
-  ShapeTable() {
-    const auto bits = [](std::initializer_list<int> l) {
-      uint8_t m = 0;
-      for (int x : l) m = uint8_t(m | (1u << x));
-      return m;
-    };
-    make_shape(bits({0, 2, 4}), bits({6}), kind[int(OpKind::cross)]);
-    make_shape(bits({0, 4}), bits({5, 6}), kind[int(OpKind::blind)]);
-    make_shape(bits({0, 1, 4}), 0, kind[int(OpKind::strip)]);
-    make_shape(bits({0, 2, 3, 4}), 0, kind[int(OpKind::cap)]);
-    make_shape(bits({0, 1, 2, 3}), 0, kind[int(OpKind::ring)]);
-    make_shape(bits({0, 1, 2, 3, 4}), 0, kind[int(OpKind::close5)]);
-    make_shape(bits({4}), bits({4, 5, 6, 7}), kind[int(OpKind::pillow)]);
+constexpr uint8_t bits(std::initializer_list<int> l) {
+  uint8_t m = 0;
+  for (int x : l) m = uint8_t(m | (1u << x));
+  return m;
+}
+
+// The pattern plan_hex makes for each kind (cover mask by local face, fresh mask by corner),
+// known at compile time: effect_of_hex is instantiated per kind, its loops over the pattern
+// unrolled with the hex table folded in.
+constexpr HexShape shape_of(OpKind k) {
+  switch (k) {
+    case OpKind::cross: return make_shape(bits({0, 2, 4}), bits({6}));
+    case OpKind::blind: return make_shape(bits({0, 4}), bits({5, 6}));
+    case OpKind::strip: return make_shape(bits({0, 1, 4}), 0);
+    case OpKind::cap: return make_shape(bits({0, 2, 3, 4}), 0);
+    case OpKind::ring: return make_shape(bits({0, 1, 2, 3}), 0);
+    case OpKind::close5: return make_shape(bits({0, 1, 2, 3, 4}), 0);
+    case OpKind::pillow: return make_shape(bits({4}), bits({4, 5, 6, 7}));
+    default: return make_shape(0, 0);
   }
-};
+}
 
 }  // namespace
 
@@ -358,26 +361,41 @@ struct ShapeTable {
 // soon as it cannot be exact: whether an inexact placement is valid is not needed then, and
 // an exact one passes every check as in the plain order.
 bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const {
-  static const ShapeTable table;  // built once (thread-safe static initialisation)
+  switch (kind) {
+    case OpKind::cross: return effect_of_shape<int(OpKind::cross)>(hp, fx, exact);
+    case OpKind::blind: return effect_of_shape<int(OpKind::blind)>(hp, fx, exact);
+    case OpKind::strip: return effect_of_shape<int(OpKind::strip)>(hp, fx, exact);
+    case OpKind::cap: return effect_of_shape<int(OpKind::cap)>(hp, fx, exact);
+    case OpKind::ring: return effect_of_shape<int(OpKind::ring)>(hp, fx, exact);
+    case OpKind::close5: return effect_of_shape<int(OpKind::close5)>(hp, fx, exact);
+    case OpKind::pillow: return effect_of_shape<int(OpKind::pillow)>(hp, fx, exact);
+    default: return effect_of_shape<int(OpKind::none)>(hp, fx, exact);
+  }
+}
+
+template <int K>
+bool Front::effect_of_shape(const HexPlan& hp, OpEffect& fx, int exact) const {
   // plan_hex, the only caller, lays out exactly its kind's pattern (covered faces, new corners).
-  const HexShape& sh = table.kind[int(kind) < kOpKinds ? int(kind) : 0];
+  static constexpr HexShape sh = shape_of(OpKind(K));
   fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
   const auto corners_and_covers = [&]() {
-    // New corners get distinct stand-ins that no node id reaches; then all 28 pairs at once.
-    uint32_t x[8];
-    for (int c = 0; c < 8; ++c)
-      x[c] = (sh.fresh_mask >> c) & 1 ? 0xfffffff0u + uint32_t(c) : hp.c[c].idx();
+    // New corners are distinct from every node: only the pairs of old corners, all at once.
     bool repeated = false;
+    #pragma GCC unroll 16
     for (int a = 1; a < 8; ++a)
-      for (int b = 0; b < a; ++b) repeated |= x[a] == x[b];
+      #pragma GCC unroll 16
+      for (int b = 0; b < a; ++b)
+        if (!(((sh.fresh_mask >> a) | (sh.fresh_mask >> b)) & 1)) repeated |= hp.c[a] == hp.c[b];
     if (repeated) {
       fx.refusal = Refusal::repeated_node;
       return false;
     }
     uint32_t back_hex[6];
     int nb = 0;
+    #pragma GCC unroll 16
     for (int k = 0; k < sh.ncover; ++k) {
       const int f = sh.cover[k];
+      #pragma GCC unroll 16
       for (int g = 0; g < k; ++g)
         if (hp.cover[sh.cover[g]] == hp.cover[f]) {
           fx.refusal = Refusal::shape;
@@ -400,7 +418,9 @@ bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exac
   // The record of an edge on a covered face is its quad's cached one (the quad's corners are
   // the face's corners): no edge list walk for the edges that stay or leave the front.
   uint32_t rec[12];
+  #pragma GCC unroll 16
   for (int e = 0; e < 12; ++e) rec[e] = kNone;
+  #pragma GCC unroll 16
   for (int k = 0; k < sh.ncover; ++k) {
     const int f = sh.cover[k];
     const FrontQuad& q = quads_[FrontQuadId(uint32_t(hp.cover[f]))];
@@ -415,8 +435,10 @@ bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exac
       rev = rev && q.n[(j0 - i) & 3] == hp.c[fc[i]];
     }
     if (fwd) {
+      #pragma GCC unroll 16
       for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + i) & 3];
     } else if (rev) {
+      #pragma GCC unroll 16
       for (int i = 0; i < 4; ++i) rec[hex::kFaceEdges[f][i]] = q.edge[(j0 + 3 - i) & 3];
     } else {
       for (int i = 0; i < 4; ++i) {
@@ -434,6 +456,7 @@ bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exac
   }
   // held (from the shape): how many covered faces hold the edge; two means the edge leaves the
   // front, one that it stays with one more hex, none that it is new.
+  #pragma GCC unroll 16
   for (int k = 0; k < sh.nedges; ++k) {
     const int e = sh.edge[k], held = sh.held[k];
     const FrontEdgeId r =

@@ -349,6 +349,8 @@ class Front {
   OpEffect plan_op_fold(Op op, FoldPlan& fp) const;
   bool is_wedge_hex(uint32_t h) const;
   bool effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const;
+  template <int K>
+  bool effect_of_shape(const HexPlan& hp, OpEffect& fx, int exact) const;
   // except[a]: the hex a merge may fold (a wedge being formed), or kNoDart.
   Refusal check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
                        const uint32_t* qd, int nd, const uint32_t* except = nullptr) const;

@@ -268,11 +268,17 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
     }
     if (r == 1 || !io) {
       consider(f, OpKind::blind, dd, io, m, best);
-      consider(f, OpKind::cap, dd, io, m, best);
+      // A cap's fans close around v in three (plan_hex's test): not tried at other valences.
+      if (val == 3 || val == 1) consider(f, OpKind::cap, dd, io, m, best);
       if (f.remaining((dd & ~3u) | ((dd + 2) & 3)) == 1 || !io)
         consider(f, OpKind::strip, dd, io, m, best);
     }
-    consider(f, OpKind::ring, dd, io, m, best);
+    // Without irregular edges a ring needs the side of its quad ending at v one hex short of
+    // its target (Front::ring_sides_exact): that is the edge of the next dart of the walk, whose
+    // rem is known (4 may be an edge without a record, which passes: then the full check).
+    const int next_rem = val <= 16 ? rem[n + 1 < val ? n + 1 : 0] : 1;
+    if (!io || m.w_irr <= 0 || next_rem == 1 || next_rem == 4)
+      consider(f, OpKind::ring, dd, io, m, best);
     if (!io) consider(f, OpKind::pillow, dd, false, m, best);
   }
   return best;
