@@ -294,8 +294,9 @@ bool Front::node_has_corner(NodeId v, uint32_t dart) const {
 namespace {
 
 // What effect_of_hex needs of a placement's pattern (which faces it covers, which corners are
-// new), derived from the hex table at compile time: the covered faces, the edges with old endpoints and
-// how many covered faces hold each, and the uncovered faces whose four edges are old.
+// new), derived from the hex table at compile time: the covered faces, the edges with old
+// endpoints and how many covered faces hold each, and the uncovered faces whose four edges are
+// old.
 struct HexShape {
   uint8_t cover_mask = 0, fresh_mask = 0;
   uint8_t ncover = 0, nedges = 0, nfaces = 0;
@@ -312,7 +313,8 @@ constexpr HexShape make_shape(uint8_t cover_mask, uint8_t fresh_mask) {
   for (int f = 0; f < 6; ++f)
     if ((cover_mask >> f) & 1) s.cover[s.ncover++] = uint8_t(f);
   for (int e = 0; e < 12; ++e) {
-    held[e] = ((cover_mask >> hex::kEdgeFaces[e][0]) & 1) + ((cover_mask >> hex::kEdgeFaces[e][1]) & 1);
+    held[e] = ((cover_mask >> hex::kEdgeFaces[e][0]) & 1) +
+              ((cover_mask >> hex::kEdgeFaces[e][1]) & 1);
     if (((fresh_mask >> ec(e, 0)) & 1) || ((fresh_mask >> ec(e, 1)) & 1)) continue;
     s.edge[s.nedges] = uint8_t(e);
     s.held[s.nedges++] = uint8_t(held[e]);
