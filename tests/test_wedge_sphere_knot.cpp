@@ -1,7 +1,9 @@
 // The knot of four wedges in gmsh sphere_coarse's first closing (issue 5): which face of which
 // wedge lies on which, why no step resolves it, what a pillow separating the wedges does, and
 // that the knot search's budget is not what stops it; and the collapse that goes on through a
-// wedge (WedgeStep::through), on the sphere's search and on c3_F14_00009. Every state validated.
+// wedge (WedgeStep::through) and on through a chain of them, on the sphere (where the chain
+// takes the whole knot in one step and the knot comes back one layer out) and on c3_F14_00009.
+// Every state validated.
 #include <doctest/doctest.h>
 
 #include <string>
@@ -117,10 +119,22 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
     CHECK_MESSAGE(std::string(d.message()).find("whose base chord is another") != std::string::npos,
                   d.message());
   }
-  // Going on through 941 would give 941's z face to the wedge 942 (941's side pair lies on it).
-  CHECK(collapse_wedge(s, *w940, o, st, d) == Status::unsupported);
-  CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 941") != std::string::npos,
-                d.message());
+  // Through 941 alone: the face across it lies on the wedge 942 (so does the face that would
+  // take 941's z: 941's side pair a-b lies on 942's).
+  {
+    WedgeOptions one = o;
+    one.through_max = 1;
+    CHECK(collapse_wedge(s, *w940, one, st, d) == Status::unsupported);
+    CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 941: the face across (hex "
+                                                "941) is on the wedge hex 942") != std::string::npos,
+                  d.message());
+  }
+  // The chain goes on through 942 and 943 (the folds moving out of 941 and 942 meet on the face
+  // between them) to the plain hexes 937 and 939; its last merge, nodes 975 and 979, folds the
+  // faces that open there but also a face of hex 933: refused, nothing changed.
+  CHECK(collapse_wedge(s, *w940, o, st, d) == Status::invalid_argument);
+  CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 941: hex 933 also holds nodes "
+                                              "975 and 979") != std::string::npos, d.message());
   for (const Wedge* w : {w941, w942, w943}) CHECK(collapse_wedge(s, *w, o, st, d) != Status::ok);
   // The three without 940: only because 942's base chord goes on into the wedge 940.
   const Wedge three[3] = {*w941, *w942, *w943};
@@ -287,13 +301,16 @@ namespace {
 struct ThroughWatch {
   StepValidator v;
   int through = 0;
+  int chained = 0;  // through more than one wedge
   std::vector<std::string> errors;
   static void on_step(void* u, const Stc& s, const WedgeStep& st) {
     ThroughWatch* t = static_cast<ThroughWatch*>(u);
     StepValidator::on_step(&t->v, s, st);
     if (!st.through) return;
     ++t->through;
+    if (st.through_wedges > 1) ++t->chained;
     if (st.op != WedgeOp::collapse_wedge) t->errors.push_back("a through step is no collapse");
+    if (st.through_wedges < 1) t->errors.push_back("a through step went through no wedge");
     // The new wedges (none when both reached the surface) are live wedges as described, and the
     // collapsed hex is gone.
     Diag d;
@@ -323,11 +340,12 @@ TEST_CASE("sphere knot: the knot search goes on through wedges, every such state
   ro.wedge.on_step = &ThroughWatch::on_step;
   ro.wedge.user = &t;
   ResolutionReport r;
-  // Still no path within the default budget; on the way, collapses through a wedge are taken
-  // (each validated, and undone with the path).
+  // Still no path within the default budget; on the way, collapses through a wedge, and through
+  // chains of them, are taken (each validated, and undone with the path).
   CHECK(resolve_wedges(s, ro, r, d) != Status::ok);
   CHECK(r.searched);
   CHECK(t.through > 0);
+  CHECK(t.chained > 0);
   CHECK(t.v.errors.empty());
   CHECK(t.errors.empty());
   CHECK(snap.same_as(s));
@@ -368,4 +386,66 @@ TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through we
   ResolutionReport r2;
   CHECK(resolve_wedges(s, off, r2, d) != Status::ok);
   CHECK(woven.same_as(s));
+}
+
+TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one step, and four wedges come back around one apex") {
+  Stc s;
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return;
+  }
+  Diag d;
+  Vec<Wedge> ws;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  const Wedge* w940 = wedge_at(ws, 940);
+  REQUIRE(w940);
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  ThroughWatch t;
+  WedgeOptions o;
+  o.on_step = &ThroughWatch::on_step;
+  o.user = &t;
+  o.through_fold_faces = true;
+  WedgeStep st;
+  REQUIRE_OK(collapse_wedge(s, *w940, o, st, d));
+  CHECK(st.through);
+  CHECK(st.through_wedges == 3);  // 941, 942, 943
+  CHECK_FALSE(st.resolved);
+  CHECK(t.v.steps == 1);
+  CHECK(t.v.errors.empty());
+  CHECK(t.errors.empty());
+  CHECK(count_live_hexes(s) == 939);
+  // The two wedges that open (937, 939) and the two of the face of 933 that the last merge folds
+  // (933, 935): four around the one apex that merge kept (the folding knot collapse of the four
+  // also leaves four wedges around one apex, in other hexes).
+  Vec<Wedge> after;
+  REQUIRE_OK(find_wedges(s, after, d));
+  REQUIRE(after.size() == 4);
+  for (const Wedge& w : after) CHECK(w.apex == after[0].apex);
+  uint32_t hexes[4];
+  for (int k = 0; k < 4; ++k) hexes[k] = after[k].hex.idx() + 1;
+  CHECK(hexes[0] == 933);
+  CHECK(hexes[1] == 935);
+  CHECK(hexes[2] == 937);
+  CHECK(hexes[3] == 939);
+  // Of the four, only 933 collapses on (validated); the other three would make another hex
+  // degenerate, as at the start, one layer out. Each refusal changes nothing.
+  StcSnapshot four;
+  REQUIRE_OK(four.save(s, d));
+  for (const Wedge& w : after) {
+    CAPTURE(w.hex.idx() + 1);
+    const Status cs = collapse_wedge(s, w, o, st, d);
+    if (w.hex.idx() + 1 == 933) {
+      CHECK(cs == Status::ok);
+      CHECK(t.v.errors.empty());
+      REQUIRE_OK(four.restore(s, d));
+    } else {
+      CHECK(cs == Status::invalid_argument);
+      CHECK_MESSAGE(std::string(d.message()).find("also holds nodes") != std::string::npos,
+                    d.message());
+      CHECK(four.same_as(s));
+    }
+  }
+  REQUIRE_OK(snap.restore(s, d));
+  CHECK(snap.same_as(s));
 }

@@ -49,13 +49,14 @@ Vec3 merged_position(const Stc& s, const Vec<uint8_t>& surf, NodeId keep, NodeId
   return midpoint(s.node_xyz[keep], s.node_xyz[drop]);
 }
 
-// Another live hex than the ones excluded, or a quad other than `except`, holding both nodes:
-// merging them would make it degenerate. Returns a description in msg.
-bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, QuadId except,
-                    char* msg, size_t cap, HexId ex3 = HexId(), HexId ex4 = HexId(),
-                    QuadId except2 = QuadId()) {
+// Another live hex than ex[0..nex), or a quad not in exq[0..nexq), holding both nodes: merging
+// them would make it degenerate. Returns a description in msg.
+bool merge_conflict_in(const Stc& s, NodeId u, NodeId v, const HexId* ex, size_t nex,
+                       const QuadId* exq, size_t nexq, char* msg, size_t cap) {
   for (HexId h : s.hex_nodes.ids()) {
-    if (!alive(s, h) || h == ex1 || h == ex2 || h == ex3 || h == ex4) continue;
+    bool skip = !alive(s, h);
+    for (size_t i = 0; i < nex && !skip; ++i) skip = h == ex[i];
+    if (skip) continue;
     if (hex_has(s.hex_nodes[h], u) && hex_has(s.hex_nodes[h], v)) {
       snprintf(msg, cap, "hex %u also holds nodes %u and %u", h.idx() + 1, u.idx() + 1,
                v.idx() + 1);
@@ -63,7 +64,9 @@ bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, Quad
     }
   }
   for (QuadId q : s.quad_nodes.ids()) {
-    if (q == except || q == except2) continue;
+    bool skip = false;
+    for (size_t i = 0; i < nexq && !skip; ++i) skip = q == exq[i];
+    if (skip) continue;
     if (quad_has(s.quad_nodes[q], u) && quad_has(s.quad_nodes[q], v)) {
       snprintf(msg, cap, "surface quad %u also holds nodes %u and %u", q.idx() + 1, u.idx() + 1,
                v.idx() + 1);
@@ -71,6 +74,14 @@ bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, Quad
     }
   }
   return false;
+}
+
+bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, QuadId except,
+                    char* msg, size_t cap, HexId ex3 = HexId(), HexId ex4 = HexId(),
+                    QuadId except2 = QuadId()) {
+  const HexId ex[4] = {ex1, ex2, ex3, ex4};
+  const QuadId exq[2] = {except, except2};
+  return merge_conflict_in(s, u, v, ex, 4, exq, 2, msg, cap);
 }
 
 // Glues what lies across two side faces of a hex being removed: two half-faces get linked to
@@ -836,47 +847,148 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 namespace {
 
 Status mark_new_wedge(Stc& s, HexId h, uint32_t f, int* made, WedgeStep& step, Diag& d);
+Status fold_merged_faces(Stc& s, int* made, WedgeStep& step, Diag& d);
+
+// True when every live hex (but ex) and quad holding both u and v holds them as a diagonal of
+// one of its faces (and is no wedge): the merge folds those faces, it makes nothing else
+// degenerate.
+bool merge_only_folds(const Stc& s, NodeId u, NodeId v, const HexId* ex, size_t nex) {
+  for (HexId h : s.hex_nodes.ids()) {
+    bool skip = !alive(s, h);
+    for (size_t i = 0; i < nex && !skip; ++i) skip = h == ex[i];
+    if (skip || !hex_has(s.hex_nodes[h], u) || !hex_has(s.hex_nodes[h], v)) continue;
+    if (s.hex_flags[h] & kHexWedge) return false;
+    bool diag = false;
+    for (int f = 0; f < 6 && !diag; ++f)
+      for (int i = 0; i < 2; ++i) {
+        const NodeId a = s.hex_nodes[h].n[hex::kFaceCorners[f][i]];
+        const NodeId b = s.hex_nodes[h].n[hex::kFaceCorners[f][i + 2]];
+        diag = diag || (a == u && b == v) || (a == v && b == u);
+      }
+    if (!diag) return false;
+  }
+  for (QuadId q : s.quad_nodes.ids()) {
+    const Quad4& qd = s.quad_nodes[q];
+    if (!quad_has(qd, u) || !quad_has(qd, v)) continue;
+    if (!((qd.n[0] == u && qd.n[2] == v) || (qd.n[0] == v && qd.n[2] == u) ||
+          (qd.n[1] == u && qd.n[3] == v) || (qd.n[1] == v && qd.n[3] == u)))
+      return false;
+  }
+  return true;
+}
 
 // collapse_wedge when the base face of w (A) lies on side face g of the wedge pw (B): A's
 // collapse folds g (A's base diagonal is a diagonal of g), so B would be folded twice, and
 // its two folds share one of B's blade edges. The step goes on through B at once: B goes too,
 // collapsed along A's chord (from g to the opposite face), which merges the diagonal of that
 // face under the new apex; of the four faces around g, the one sharing B's blade with B's z
-// face takes B's z (its hex across becomes B's wedge, one hex sideways: step.second), the two
-// sharing the other blade are glued (as any collapse glues them), and the hex across the
-// opposite face becomes A's wedge (step.next). Two wedges go, two come; either face on a
-// surface quad instead: the merges fold the quad, it goes, and that wedge is resolved. Refused
-// (nothing changed) when a face that would be opened is a wedge's, when the faces to glue
-// cannot be, or when a merge would make another hex or quad degenerate, pinch the surface or
-// leave a surface node of valence two (unless o allows it).
-Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t g,
-                              const WedgeOptions& o, WedgeStep& step, Diag& d) {
-  const HexId wh = w.hex, bh = pw.hex;
-  uint8_t zc[4], yc[4];
-  wedge_corners(w, zc, yc);
-  const NodeId y0 = s.hex_nodes[wh].n[yc[0]], y2 = s.hex_nodes[wh].n[yc[2]];
-  const Link la = s.link[half_face(wh, w.sides[0])], lb = s.link[half_face(wh, w.sides[1])];
-  const Link lc = s.link[half_face(wh, w.sides[2])], ld = s.link[half_face(wh, w.sides[3])];
-  const Hex8 bx = s.hex_nodes[bh];
-  // B's corners after the first merge (y2 -> y0).
+// face takes B's z (its hex across becomes B's wedge, one hex sideways), the two sharing the
+// other blade are glued (as any collapse glues them), and the hex across the opposite face
+// becomes A's wedge (step.next). Either face on a surface quad instead: the merges fold the
+// quad, it goes, and that wedge is resolved. A face that would open on another wedge C goes on
+// the same way (up to o.through_max wedges in all): on a side of C, through C (its z moves one
+// hex sideways in turn); on C's base, with C's apex over the merged diagonal, C meets the fold
+// and goes (its sides glued a-b, c-d). The plan (which hexes go, which face pairs are glued,
+// which diagonals merge, which faces open) is made first; then checked: refused (nothing
+// changed) when a face that would be opened is a wedge's otherwise, when two new wedges would be
+// one hex, when the faces to glue cannot be, or when a merge would make another hex or quad
+// degenerate, pinch the surface or leave a surface node of valence two (unless o allows it).
+constexpr int kMaxThrough = 8;
+
+struct ThroughPlan {
+  const Stc& s;
+  Vec<uint8_t>& surf;       // surface nodes; a merge's kept node takes the flag of both
+  uint32_t max_wedges = 1;  // wedges gone through or met, beyond A
+  HexId gone[kMaxThrough + 1];
+  int ngone = 0;
+  HalfFaceId glue[2 * (kMaxThrough + 1)][2];  // face pairs of gone hexes whose far sides glue
+  int nglue = 0;
+  NodeId keep[kMaxThrough + 1], drop[kMaxThrough + 1];  // merges, in order, names at that time
+  uint8_t both_surf[kMaxThrough + 1] = {};             // both nodes on the surface
+  int nmerge = 0;
+  HalfFaceId exit[2 * (kMaxThrough + 1)];  // faces of gone hexes that open what lies across
+  Link target[2 * (kMaxThrough + 1)];      // that (a live hex's face, or a quad), in order
+  int nexit = 0;
+  // Two opened faces facing each other (both hexes gone): the two folds meet there and the face
+  // goes. met[i][0] found met[i][1] first; met_ok[i] when the second found the first.
+  HalfFaceId met[kMaxThrough + 1][2];
+  bool met_ok[kMaxThrough + 1] = {};
+  int nmet = 0;
+  char pre[96];                             // "collapse_wedge at hex A through the wedge hex B"
+  explicit ThroughPlan(const Stc& st, Vec<uint8_t>& sf) : s(st), surf(sf) {}
+
+  bool is_gone(HexId h) const {
+    for (int i = 0; i < ngone; ++i)
+      if (gone[i] == h) return true;
+    return false;
+  }
+  HalfFaceId partner(HalfFaceId hf) const {
+    for (int i = 0; i < nglue; ++i) {
+      if (glue[i][0] == hf) return glue[i][1];
+      if (glue[i][1] == hf) return glue[i][0];
+    }
+    return HalfFaceId();
+  }
+  bool is_exit(HalfFaceId hf) const {
+    for (int i = 0; i < nexit; ++i)
+      if (exit[i] == hf) return true;
+    return false;
+  }
+  NodeId rep(NodeId n) const {
+    for (int i = 0; i < nmerge; ++i)
+      if (n == drop[i]) n = keep[i];
+    return n;
+  }
+  // What lies across a face once the glues are made: through glued pairs of gone hexes to a live
+  // hex's face or a quad. *at gets the gone face a path ends on instead (invalid: none).
+  Link across(Link l, HalfFaceId* at) const {
+    *at = HalfFaceId();
+    for (int guard = 0; guard < 4 * (kMaxThrough + 1) && l.is_half_face(); ++guard) {
+      if (!is_gone(hex_of(l.half_face()))) return l;
+      const HalfFaceId p = partner(l.half_face());
+      if (!p.valid()) {
+        *at = l.half_face();
+        return Link::open();
+      }
+      l = s.link[p];
+    }
+    if (l.is_half_face()) *at = l.half_face();  // a closed path
+    return l.is_half_face() ? Link::open() : l;
+  }
+  void add_merge(NodeId u, NodeId v, bool prefer_u) {
+    const bool keep_u = prefer_u || surf[u.idx()] || !surf[v.idx()];
+    keep[nmerge] = keep_u ? u : v;
+    drop[nmerge] = keep_u ? v : u;
+    both_surf[nmerge] = surf[u.idx()] && surf[v.idx()];
+    surf[keep[nmerge].idx()] = surf[u.idx()] | surf[v.idx()];
+    ++nmerge;
+  }
+};
+
+Status plan_exit(ThroughPlan& P, HalfFaceId ex, const char* what, Diag& d);
+
+// B (wedge pw) folded at its side face g by the merges so far: collapsed along the chord from g.
+Status plan_through(ThroughPlan& P, const Wedge& pw, uint32_t g, Diag& d) {
+  const Stc& s = P.s;
+  const HexId bh = pw.hex;
+  P.gone[P.ngone++] = bh;
   NodeId bn[8];
-  for (int i = 0; i < 8; ++i) bn[i] = bx.n[i] == y2 ? y0 : bx.n[i];
+  for (int i = 0; i < 8; ++i) bn[i] = P.rep(s.hex_nodes[bh].n[i]);
   int p = -1;
   for (int i = 0; i < 2; ++i)
-    if (bn[hex::kFaceCorners[g][i]] == y0 && bn[hex::kFaceCorners[g][i + 2]] == y0) p = i;
-  if (p < 0)
-    return d.fail(Status::unsupported,
-                  "collapse_wedge at hex %u: its base diagonal is no diagonal of side face %u of "
-                  "the wedge hex %u: not handled", wh.idx() + 1, g + 1, bh.idx() + 1);
-  // A's wedge in B: z' = g with apex y0 at position p; its base g^1, the corners under z'.
+    if (bn[hex::kFaceCorners[g][i]] == bn[hex::kFaceCorners[g][i + 2]]) p = p < 0 ? i : 2;
+  if (p < 0 || p > 1)
+    return d.fail(Status::unsupported, "%s: the merged diagonal is no diagonal of side face %u of "
+                  "the wedge hex %u: not handled", P.pre, g + 1, bh.idx() + 1);
+  // The fold of g: z' = g with its apex at position p; its base g^1, the corners under z'.
   const uint32_t gb = g ^ 1u, axis = axis_of(g);
-  uint8_t gz[4], gy[4];
+  uint8_t gy[4];
   for (int k = 0; k < 4; ++k) {
-    gz[k] = hex::kFaceCorners[g][(p + k) & 3];
+    const uint8_t gz = hex::kFaceCorners[g][(p + k) & 3];
     gy[k] = 0;
     for (int e = 4 * int(axis); e < 4 * int(axis) + 4; ++e) {
-      if (hex::kEdgeCorners[e][0] == gz[k]) gy[k] = hex::kEdgeCorners[e][1];
-      if (hex::kEdgeCorners[e][1] == gz[k]) gy[k] = hex::kEdgeCorners[e][0];
+      if (hex::kEdgeCorners[e][0] == gz) gy[k] = hex::kEdgeCorners[e][1];
+      if (hex::kEdgeCorners[e][1] == gz) gy[k] = hex::kEdgeCorners[e][0];
     }
   }
   const NodeId u2 = bn[gy[0]], v2 = bn[gy[2]];
@@ -890,63 +1002,156 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
   for (int j = 0; j < 4; ++j)
     if (side[j] == pw.z_face) zk = j;
   if (zk < 0 || u2 == v2)
-    return d.fail(Status::unsupported,
-                  "collapse_wedge at hex %u: the wedge hex %u is folded beside its side face %u "
-                  "otherwise: not handled", wh.idx() + 1, bh.idx() + 1, g + 1);
+    return d.fail(Status::unsupported, "%s: the wedge hex %u is folded beside its side face %u "
+                  "otherwise: not handled", P.pre, bh.idx() + 1, g + 1);
   const uint32_t xf = side[zk ^ 1];  // takes B's z
-  const uint32_t f1 = side[2 * (1 - zk / 2)], f2 = side[2 * (1 - zk / 2) + 1];  // glued
-  // B's links as they are once A's sides are glued: a face of B on a side of A then faces what
-  // lay across A's partner side.
-  auto after_a = [&](Link l) {
-    if (!l.is_half_face() || hex_of(l.half_face()) != wh) return l;
-    for (int k = 0; k < 4; ++k)
-      if (local_face(l.half_face()) == w.sides[k]) return s.link[half_face(wh, w.sides[k ^ 1])];
-    return Link::open();  // A's z or base: refused below as an open face
-  };
-  const Link lx = after_a(s.link[half_face(bh, xf)]), lbase = after_a(s.link[half_face(bh, gb)]);
-  const Link l1 = after_a(s.link[half_face(bh, f1)]), l2 = after_a(s.link[half_face(bh, f2)]);
-  char why[200];
-  // The faces that open (a hex across, not a wedge, becomes one) or fold (a quad, removed).
-  const Link opened[2] = {lbase, lx};
-  const char* what[2] = {"the face across", "the face taking its z face"};
-  for (int k = 0; k < 2; ++k) {
-    const Link l = opened[k];
-    if (l.is_open())
-      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
-                    "%s is open: not handled", wh.idx() + 1, bh.idx() + 1, what[k]);
-    if (!l.is_half_face()) continue;
-    const HexId h = hex_of(l.half_face());
-    if (h == wh || h == bh || (s.hex_flags[h] & kHexWedge))
-      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
-                    "%s is on the wedge hex %u: not handled", wh.idx() + 1, bh.idx() + 1,
-                    what[k], h.idx() + 1);
+  P.glue[P.nglue][0] = half_face(bh, side[2 * (1 - zk / 2)]);
+  P.glue[P.nglue][1] = half_face(bh, side[2 * (1 - zk / 2) + 1]);
+  ++P.nglue;
+  P.add_merge(u2, v2, false);
+  STC_TRY(plan_exit(P, half_face(bh, gb), "the face across", d));
+  return plan_exit(P, half_face(bh, xf), "the face taking its z face", d);
+}
+
+// A gone hex's face ex opens what lies across it: a plain hex (a new wedge) or a quad (it
+// folds), or, within P.max_wedges, a wedge the collapse goes on through or meets.
+Status plan_exit(ThroughPlan& P, HalfFaceId ex, const char* what, Diag& d) {
+  const Stc& s = P.s;
+  HalfFaceId at;
+  const Link l = P.across(s.link[ex], &at);
+  if (l.is_open() && at.valid() && P.is_gone(hex_of(at))) {
+    for (int i = 0; i < P.nmet; ++i)
+      if (P.met[i][0] == at && P.met[i][1] == ex && !P.met_ok[i]) {
+        P.met_ok[i] = true;
+        return Status::ok;
+      }
+    if (P.nmet <= kMaxThrough) {
+      P.met[P.nmet][0] = ex;
+      P.met[P.nmet][1] = at;
+      ++P.nmet;
+      return Status::ok;
+    }
   }
-  const HexId ha = lbase.is_half_face() ? hex_of(lbase.half_face()) : HexId();
-  const HexId hb = lx.is_half_face() ? hex_of(lx.half_face()) : HexId();
-  const QuadId qa = lbase.is_quad() ? lbase.quad() : QuadId();
-  const QuadId qb = lx.is_quad() ? lx.quad() : QuadId();
-  if (ha.valid() && ha == hb)
-    return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: both "
-                  "new wedges would be hex %u: not handled", wh.idx() + 1, bh.idx() + 1,
-                  ha.idx() + 1);
-  if (!can_glue(bh, l1, l2, why, sizeof why))
-    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u through the wedge hex %u: %s",
-                  wh.idx() + 1, bh.idx() + 1, why);
-  if (merge_conflict(s, y0, y2, wh, bh, QuadId(), why, sizeof why))
-    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
-  Vec<uint8_t> surf(s.alloc());
+  if (l.is_open())
+    return d.fail(Status::unsupported, "%s: %s (hex %u) is %s: not handled", P.pre, what,
+                  hex_of(ex).idx() + 1, at.valid() ? "inside the collapse" : "open");
+  if (l.is_half_face() && (s.hex_flags[hex_of(l.half_face())] & kHexWedge)) {
+    const HexId ch = hex_of(l.half_face());
+    const uint32_t f = local_face(l.half_face());
+    Wedge cw;
+    Diag why;
+    bool ok = false;
+    for (uint32_t z = 0; z < 6 && !ok; ++z)
+      ok = s.link[half_face(ch, z)].is_open() && describe_wedge(s, ch, z, cw, why) == Status::ok;
+    if (!ok || uint32_t(P.ngone - 1) >= P.max_wedges || P.ngone > kMaxThrough || f == cw.z_face)
+      return d.fail(Status::unsupported, "%s: %s (hex %u) is on the wedge hex %u: not handled",
+                    P.pre, what, hex_of(ex).idx() + 1, ch.idx() + 1);
+    if (f != cw.base_face) return plan_through(P, cw, f, d);
+    // C's base: C meets the fold. Its apex must lie over the merged diagonal (in line).
+    uint8_t zc[4], yc[4];
+    wedge_corners(cw, zc, yc);
+    const Hex8& cx = s.hex_nodes[ch];
+    if (P.rep(cx.n[yc[0]]) != P.rep(cx.n[yc[2]]) || P.rep(cx.n[yc[1]]) == P.rep(cx.n[yc[3]]))
+      return d.fail(Status::unsupported, "%s: %s meets the wedge hex %u out of line: not handled",
+                    P.pre, what, ch.idx() + 1);
+    P.gone[P.ngone++] = ch;
+    for (int k = 0; k < 4; k += 2) {
+      P.glue[P.nglue][0] = half_face(ch, cw.sides[k]);
+      P.glue[P.nglue][1] = half_face(ch, cw.sides[k + 1]);
+      ++P.nglue;
+    }
+    return Status::ok;
+  }
+  P.exit[P.nexit] = ex;
+  P.target[P.nexit] = l;
+  ++P.nexit;
+  return Status::ok;
+}
+
+Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t g,
+                              const WedgeOptions& o, WedgeStep& step, Diag& d) {
+  const HexId wh = w.hex, bh = pw.hex;
+  uint8_t zc[4], yc[4];
+  wedge_corners(w, zc, yc);
+  const NodeId y0 = s.hex_nodes[wh].n[yc[0]], y2 = s.hex_nodes[wh].n[yc[2]];
+  Vec<uint8_t> surf(s.alloc()), surf0(s.alloc());
   STC_TRY(surface_node_mask(s, surf, d));
+  STC_TRY(surface_node_mask(s, surf0, d));
+  ThroughPlan P(s, surf);
+  P.max_wedges = o.through_max == 0 ? 1u : (o.through_max < uint32_t(kMaxThrough) ? o.through_max
+                                                                                : uint32_t(kMaxThrough));
+  snprintf(P.pre, sizeof P.pre, "collapse_wedge at hex %u through the wedge hex %u", wh.idx() + 1,
+           bh.idx() + 1);
+  P.gone[P.ngone++] = wh;
+  for (int k = 0; k < 4; k += 2) {
+    P.glue[P.nglue][0] = half_face(wh, w.sides[k]);
+    P.glue[P.nglue][1] = half_face(wh, w.sides[k + 1]);
+    ++P.nglue;
+  }
+  P.add_merge(y0, y2, true);
+  STC_TRY(plan_through(P, pw, g, d));
+  // Folds that meet: each found from both sides, the face folded along one diagonal.
+  for (int i = 0; i < P.nmet; ++i) {
+    NodeId m[4];
+    for (int k = 0; k < 4; ++k)
+      m[k] = P.rep(s.hex_nodes[hex_of(P.met[i][0])].n[hex::kFaceCorners[local_face(P.met[i][0])][k]]);
+    if (!P.met_ok[i] || (m[0] == m[2]) == (m[1] == m[3]))
+      return d.fail(Status::unsupported, "%s: a face opened by the collapse (hex %u) is inside the "
+                    "collapse: not handled", P.pre, hex_of(P.met[i][0]).idx() + 1);
+  }
+  // The plan is made with the glues known at each point; what lies across every opened face
+  // must be the same with all of them, and the new wedges distinct hexes.
+  HexId news[2 * (kMaxThrough + 1)];
+  QuadId quads[2 * (kMaxThrough + 1)];
+  int nnew = 0, nq = 0;
+  for (int i = 0; i < P.nexit; ++i) {
+    HalfFaceId at;
+    const Link l = P.across(s.link[P.exit[i]], &at);
+    if (!(l == P.target[i]))
+      return d.fail(Status::unsupported, "%s: a face opened by the collapse lies on a path of "
+                    "glued faces: not handled", P.pre);
+    if (l.is_quad()) {
+      quads[nq++] = l.quad();
+      continue;
+    }
+    const HexId h = hex_of(l.half_face());
+    for (int j = 0; j < nnew; ++j)
+      if (news[j] == h)
+        return d.fail(Status::unsupported, "%s: two new wedges would be hex %u: not handled",
+                      P.pre, h.idx() + 1);
+    news[nnew++] = h;
+  }
+  char why[200];
+  // Each glued pair of a wedge gone through (A's are checked by collapse_wedge): its two far
+  // sides, unless the path ends at an opened face (that face's hex takes the fold).
+  for (int i = 2; i < P.nglue; ++i) {
+    HalfFaceId at1, at2;
+    const Link l1 = P.across(s.link[P.glue[i][0]], &at1), l2 = P.across(s.link[P.glue[i][1]], &at2);
+    if ((at1.valid() && P.is_exit(at1)) || (at2.valid() && P.is_exit(at2))) continue;
+    if (!can_glue(hex_of(P.glue[i][0]), l1, l2, why, sizeof why))
+      return d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
+  }
+  if (merge_conflict_in(s, y0, y2, P.gone, size_t(P.ngone), nullptr, 0, why, sizeof why))
+    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
   // Two surface nodes merged diagonally pinch the surface, unless they fold a quad that goes.
-  auto on_quad = [&](QuadId q, NodeId a, NodeId b) {
-    return q.valid() && quad_has(s.quad_nodes[q], a) && quad_has(s.quad_nodes[q], b);
+  auto on_quad = [&](QuadId q, NodeId a, NodeId b, int upto) {
+    bool ha = false, hb = false;
+    for (int i = 0; i < 4; ++i) {
+      NodeId n = s.quad_nodes[q].n[i];
+      for (int k = 0; k < upto; ++k)
+        if (n == P.drop[k]) n = P.keep[k];
+      ha = ha || n == a;
+      hb = hb || n == b;
+    }
+    return ha && hb;
   };
-  const NodeId a2 = u2 == y0 ? y2 : u2, b2 = v2 == y0 ? y2 : v2;  // when y0 is one, y2 may be
-  if ((surf[y0.idx()] && surf[y2.idx()]) ||
-      (surf[u2.idx()] && surf[v2.idx()] && !on_quad(qa, u2, v2) && !on_quad(qb, u2, v2) &&
-       !on_quad(qa, a2, b2) && !on_quad(qb, a2, b2)))
-    return d.fail(Status::invalid_argument,
-                  "collapse_wedge at hex %u through the wedge hex %u: a merge joins two surface "
-                  "nodes diagonally (the surface would be pinched)", wh.idx() + 1, bh.idx() + 1);
+  for (int k = 0; k < P.nmerge; ++k) {
+    bool folds = false;
+    for (int j = 0; j < nq && k > 0; ++j) folds = folds || on_quad(quads[j], P.keep[k], P.drop[k], k);
+    if (P.both_surf[k] && !folds)
+      return d.fail(Status::invalid_argument, "%s: a merge joins two surface nodes diagonally (the "
+                    "surface would be pinched)", P.pre);
+  }
   const uint32_t index = step.index;
   step = WedgeStep{};
   step.index = index;
@@ -955,61 +1160,71 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
   step.node_a = y0;
   step.node_b = y2;
   step.through = true;
+  step.through_wedges = uint32_t(P.ngone - 1);
   // A quad that folds: the corner of its folding diagonal gives the loop case (the first one's).
-  const QuadId qs[2] = {qa, qb};
-  const uint32_t qf[2] = {gb, xf};
-  for (int k = 0; k < 2; ++k) {
-    if (!qs[k].valid()) continue;
+  for (int j = 0; j < nq; ++j) {
+    const Quad4& qd = s.quad_nodes[quads[j]];
     NodeId m[4];
-    for (int i = 0; i < 4; ++i) {
-      m[i] = bn[hex::kFaceCorners[qf[k]][i]];
-      if (m[i] == v2) m[i] = u2;
-    }
+    for (int i = 0; i < 4; ++i) m[i] = P.rep(qd.n[i]);
     int fold = -1;
     for (int i = 0; i < 2; ++i)
       if (m[i] == m[i + 2]) fold = i;
     if (fold < 0)
-      return d.fail(Status::unsupported, "collapse_wedge at hex %u through the wedge hex %u: "
-                    "surface quad %u does not fold: not handled", wh.idx() + 1, bh.idx() + 1,
-                    qs[k].idx() + 1);
-    STC_TRY(check_surface_collapse(s, qs[k], bx.n[hex::kFaceCorners[qf[k]][fold]], o,
-                                   "collapse_wedge", wh, -1, step.quad.valid() ? nullptr : &step, d));
+      return d.fail(Status::unsupported, "%s: surface quad %u does not fold: not handled", P.pre,
+                    quads[j].idx() + 1);
+    STC_TRY(check_surface_collapse(s, quads[j], qd.n[fold], o, "collapse_wedge", wh, -1,
+                                   step.quad.valid() ? nullptr : &step, d));
   }
+  // The live faces and quads across the gone hexes, checked after the surgery.
+  Link near[6 * (kMaxThrough + 1)];
+  int nnear = 0;
+  for (int i = 0; i < P.ngone; ++i)
+    for (uint32_t f = 0; f < 6; ++f) {
+      const Link l = s.link[half_face(P.gone[i], f)];
+      if (l.is_quad() || (l.is_half_face() && !P.is_gone(hex_of(l.half_face())))) near[nnear++] = l;
+    }
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
-  glue(s, la, lb);
-  glue(s, lc, ld);
-  kill_hex(s, wh);
-  s.node_xyz[y0] = merged_position(s, surf, y0, y2);
-  merge_nodes(s, y0, y2);
-  surf[y0.idx()] = surf[y0.idx()] | surf[y2.idx()];
-  glue(s, s.link[half_face(bh, f1)], s.link[half_face(bh, f2)]);
-  if (ha.valid()) s.link[lbase.half_face()] = Link::open();
-  if (hb.valid()) s.link[lx.half_face()] = Link::open();
-  for (int k = 0; k < 2; ++k)
-    if (qs[k].valid()) s.quad_link[qs[k]] = HalfFaceId();
-  kill_hex(s, bh);
-  // The second merge's conflicts, on the names after the first (u2 or v2 may be y0).
-  if (merge_conflict(s, u2, v2, ha, hb, qa, why, sizeof why, HexId(), HexId(), qb)) {
-    Diag scratch;
-    (void)snap.restore(s, scratch);
-    return d.fail(Status::invalid_argument, "collapse_wedge at hex %u through the wedge hex %u: %s",
-                  wh.idx() + 1, bh.idx() + 1, why);
+  for (int i = 0; i < P.nglue; ++i) glue(s, s.link[P.glue[i][0]], s.link[P.glue[i][1]]);
+  for (int i = 0; i < P.nexit; ++i) {
+    if (P.target[i].is_half_face()) s.link[P.target[i].half_face()] = Link::open();
+    else s.quad_link[P.target[i].quad()] = HalfFaceId();
   }
-  {
-    const bool keep_u = surf[u2.idx()] || !surf[v2.idx()];
-    const NodeId keep = keep_u ? u2 : v2, drop = keep_u ? v2 : u2;
-    s.node_xyz[keep] = merged_position(s, surf, keep, drop);
-    merge_nodes(s, keep, drop);
-  }
-  // Folded quads go.
-  QuadId folded[2] = {qa, qb};
-  remove_quads(s, folded, 2);
+  for (int i = 0; i < P.ngone; ++i) kill_hex(s, P.gone[i]);
   Status st = Status::ok;
+  for (int k = 0; k < P.nmerge && st == Status::ok; ++k) {
+    // The first merge was checked before; the later ones on the names after those before.
+    if (k > 0 && merge_conflict_in(s, P.keep[k], P.drop[k], news, size_t(nnew), quads, size_t(nq),
+                                   why, sizeof why) &&
+        !(o.through_fold_faces && merge_only_folds(s, P.keep[k], P.drop[k], news, size_t(nnew))))
+      st = d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
+    if (st != Status::ok) break;
+    s.node_xyz[P.keep[k]] = merged_position(s, surf0, P.keep[k], P.drop[k]);
+    merge_nodes(s, P.keep[k], P.drop[k]);
+    surf0[P.keep[k].idx()] = surf0[P.keep[k].idx()] | surf0[P.drop[k].idx()];
+  }
+  // No live face or quad may be left linked into a gone hex (a glued path that ended inside).
+  for (int i = 0; i < nnear && st == Status::ok; ++i) {
+    const Link l = near[i].is_half_face() ? s.link[near[i].half_face()] : Link::open();
+    const HalfFaceId q = near[i].is_quad() ? s.quad_link[near[i].quad()] : HalfFaceId();
+    if ((l.is_half_face() && !alive(s, hex_of(l.half_face()))) || (q.valid() && !alive(s, hex_of(q))))
+      st = d.fail(Status::unsupported, "%s: a glued path ends inside the collapse: not handled",
+                  P.pre);
+  }
   int made = 0;
-  if (ha.valid()) st = mark_new_wedge(s, ha, local_face(lbase.half_face()), &made, step, d);
-  if (st == Status::ok && hb.valid())
-    st = mark_new_wedge(s, hb, local_face(lx.half_face()), &made, step, d);
+  if (st == Status::ok) remove_quads(s, quads, size_t(nq));
+  for (int i = 0; i < P.nexit && st == Status::ok; ++i)
+    if (P.target[i].is_half_face())
+      st = mark_new_wedge(s, hex_of(P.target[i].half_face()), local_face(P.target[i].half_face()),
+                          &made, step, d);
+  // Faces of other hexes the merges fold (o.through_fold_faces): they open as in a knot collapse,
+  // but the step must not leave more wedges than it removes.
+  if (st == Status::ok && o.through_fold_faces) {
+    st = fold_merged_faces(s, &made, step, d);
+    if (st == Status::ok && made > P.ngone)
+      st = d.fail(Status::invalid_argument, "%s: the %d wedges would leave %d (faces folded by the "
+                  "merges)", P.pre, P.ngone, made);
+  }
   if (st != Status::ok) {
     Diag scratch;
     (void)snap.restore(s, scratch);

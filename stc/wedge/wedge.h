@@ -167,6 +167,7 @@ struct WedgeStep {
   bool resolved = false;         // the wedge left the mesh (no wedge follows)
   bool through = false;          // collapse_wedge went on through the wedge across its base (the
                                  // base lay on its side): next is this wedge's, second that one's
+  uint32_t through_wedges = 0;   // with through: the wedges gone through or met (1: that one)
   Wedge next;                    // the wedge after the step, when !resolved (and not pillow)
   Wedge second;                  // collapse_interior_face: the other wedge; collapse_wedge: the
                                  // wedge it met (both resolved)
@@ -202,6 +203,15 @@ struct WedgeOptions {
   // 0.056; no inverted hex either way). sphere_coarse still has no path (its first step would
   // give a z face to a wedge).
   bool collapse_through_wedges = true;
+  // The most wedges one such step goes through (a face it would open lies on a side of another
+  // wedge: through that one too, its z moving sideways) or meets (the face is that wedge's base,
+  // its apex over the merged diagonal: it goes); 1 (or 0): only the wedge across the base; at
+  // most 8.
+  uint32_t through_max = 8;
+  // Such a step may also fold faces of other hexes whose diagonal its merges join (those hexes,
+  // and the ones across, become wedges, as fold_knot_faces does for knots), as long as it
+  // leaves no more wedges than it removes. Off: such a merge is refused.
+  bool through_fold_faces = false;
 };
 
 // The end of every operation (shared by the wedge files): rebuilds the dual, validates (when
