@@ -33,6 +33,21 @@ bool weave_sphere(Stc& s) {
   return true;
 }
 
+// The woven sphere, its wedges in ws, and the wedge 940; null (the test is skipped) without the
+// shared surfaces.
+const Wedge* sphere_w940(Stc& s, Vec<Wedge>& ws) {
+  if (!weave_sphere(s)) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return nullptr;
+  }
+  Diag d;
+  REQUIRE_OK(find_wedges(s, ws, d));
+  for (const Wedge& w : ws)
+    if (w.hex.idx() + 1 == 940) return &w;
+  FAIL("no wedge at hex 940");
+  return nullptr;
+}
+
 // What face of which wedge a link reaches: "hex N side a".."side d", "base", "z"; "hex N" for a
 // hex that is not a wedge of ws, "quad" or "open".
 std::string role(const Stc& s, const Vec<Wedge>& ws, Link l) {
@@ -201,15 +216,10 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
 
 TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and the same case comes back") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
-  Diag d;
   Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  const Wedge* w940 = wedge_at(ws, 940);
-  REQUIRE(w940);
+  const Wedge* w940 = sphere_w940(s, ws);
+  if (!w940) return;
+  Diag d;
   WedgeOptions o;
   StepValidator v;
   o.on_step = &StepValidator::on_step;
@@ -390,15 +400,10 @@ TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through we
 
 TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one step, and four wedges come back around one apex") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
-  Diag d;
   Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  const Wedge* w940 = wedge_at(ws, 940);
-  REQUIRE(w940);
+  const Wedge* w940 = sphere_w940(s, ws);
+  if (!w940) return;
+  Diag d;
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   ThroughWatch t;

@@ -200,8 +200,8 @@ struct WedgeOptions {
   // wedge moves one hex sideways, the collapsing one on along its chord). Off: unsupported.
   // Measured (plantri survey, default mode): 73 of 74 meshes the same; c3_F14_00009 keeps a
   // closing that now resolves (82 hexes, was 99; 10 quads changed, was 14; min SJ 0.030, was
-  // 0.056; no inverted hex either way). sphere_coarse still has no path (its first step would
-  // give a z face to a wedge).
+  // 0.056; no inverted hex either way). sphere_coarse: 940's collapse goes through 941, 942 and
+  // 943 (through_max) and is refused where its last merge would fold a face of another hex.
   bool collapse_through_wedges = true;
   // The most wedges one such step goes through (a face it would open lies on a side of another
   // wedge: through that one too, its z moving sideways) or meets (the face is that wedge's base,
@@ -251,7 +251,9 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // merged diagonal joins two surface nodes; unsupported when the two wedges are also glued
 // across a side face, or when the previous hex is a wedge whose base chord is another (this base
 // face is its side face) and going on through it (WedgeOptions::collapse_through_wedges) is off
-// or not handled (a face it would open lies on a wedge).
+// or not handled: a face it would open lies on a wedge's z face, on a wedge beyond
+// through_max, on a wedge's base out of line, or inside the collapse otherwise. Going through
+// a chain of wedges (a face opened on a side of the next one), step.through_wedges says how many.
 Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& step, Diag& d);
 
 // Collapses two wedges glued to each other across a side pair (the two faces sharing a blade
