@@ -144,10 +144,12 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
                                                 "941) is on the wedge hex 942") != std::string::npos,
                   d.message());
   }
-  // The chain goes on through 942 and 943 (the folds moving out of 941 and 942 meet on the face
-  // between them) to the plain hexes 937 and 939; its last merge, nodes 975 and 979, folds the
-  // faces that open there but also a face of hex 933: refused, nothing changed.
-  CHECK(collapse_wedge(s, *w940, o, st, d) == Status::invalid_argument);
+  // A chain (through_max) goes on through 942 and 943 (the folds moving out of 941 and 942 meet
+  // on the face between them) to the plain hexes 937 and 939; its last merge, nodes 975 and 979,
+  // folds the faces that open there but also a face of hex 933: refused, nothing changed.
+  WedgeOptions chain = o;
+  chain.through_max = 8;
+  CHECK(collapse_wedge(s, *w940, chain, st, d) == Status::invalid_argument);
   CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 941: hex 933 also holds nodes "
                                               "975 and 979") != std::string::npos, d.message());
   for (const Wedge* w : {w941, w942, w943}) CHECK(collapse_wedge(s, *w, o, st, d) != Status::ok);
@@ -349,9 +351,10 @@ TEST_CASE("sphere knot: the knot search goes on through wedges, every such state
   ResolveOptions ro;
   ro.wedge.on_step = &ThroughWatch::on_step;
   ro.wedge.user = &t;
+  ro.wedge.through_max = 8;
   ResolutionReport r;
-  // Still no path within the default budget; on the way, collapses through a wedge, and through
-  // chains of them, are taken (each validated, and undone with the path).
+  // Still no path within the default budget, with chains too; on the way, collapses through a
+  // wedge, and through chains of them, are taken (each validated, and undone with the path).
   CHECK(resolve_wedges(s, ro, r, d) != Status::ok);
   CHECK(r.searched);
   CHECK(t.through > 0);
@@ -410,6 +413,7 @@ TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one st
   WedgeOptions o;
   o.on_step = &ThroughWatch::on_step;
   o.user = &t;
+  o.through_max = 8;
   o.through_fold_faces = true;
   WedgeStep st;
   REQUIRE_OK(collapse_wedge(s, *w940, o, st, d));
@@ -453,4 +457,31 @@ TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one st
   }
   REQUIRE_OK(snap.restore(s, d));
   CHECK(snap.same_as(s));
+}
+
+TEST_CASE("through: with chains, c3_F14_00032's kept closing resolves by a collapse through a chain of wedges, every step valid") {
+  Mesh m;
+  Diag d;
+  if (read_obj(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00032.obj", m, d) != Status::ok) {
+    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
+    return;
+  }
+  ResolveOptions ro;
+  ro.wedge.through_max = 8;
+  WeaveOptions wo;
+  wo.resolve = &ro;
+  Stc s;
+  WeaveReport wr;
+  REQUIRE_OK(weave(m, wo, s, wr, d));
+  ThroughWatch t;
+  ResolveOptions ro2 = ro;
+  ro2.wedge.on_step = &ThroughWatch::on_step;
+  ro2.wedge.user = &t;
+  ResolutionReport r;
+  REQUIRE_OK(resolve_wedges(s, ro2, r, d));
+  CHECK(t.v.errors.empty());
+  CHECK(t.errors.empty());
+  CHECK(t.chained > 0);
+  CHECK(r.collapsed + r.driven + r.met == r.wedges);
+  check_resolved(s);
 }

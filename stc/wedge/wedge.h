@@ -200,14 +200,19 @@ struct WedgeOptions {
   // wedge moves one hex sideways, the collapsing one on along its chord). Off: unsupported.
   // Measured (plantri survey, default mode): 73 of 74 meshes the same; c3_F14_00009 keeps a
   // closing that now resolves (82 hexes, was 99; 10 quads changed, was 14; min SJ 0.030, was
-  // 0.056; no inverted hex either way). sphere_coarse: 940's collapse goes through 941, 942 and
-  // 943 (through_max) and is refused where its last merge would fold a face of another hex.
+  // 0.056; no inverted hex either way). sphere_coarse: the face across 941 lies on the wedge
+  // 942; with chains (through_max) the step goes through 941, 942 and 943 and is refused where
+  // its last merge would fold a face of another hex.
   bool collapse_through_wedges = true;
   // The most wedges one such step goes through (a face it would open lies on a side of another
   // wedge: through that one too, its z moving sideways) or meets (the face is that wedge's base,
   // its apex over the merged diagonal: it goes); 1 (or 0): only the wedge across the base; at
-  // most 8.
-  uint32_t through_max = 8;
+  // most 8. Measured with 8 (plantri and gmsh survey, default mode): 77 of 80 the same, and no
+  // more meshes; c3_F14_00032 34 -> 17 hexes (min SJ 0.074 -> 0.045), c3_F14_00031 20 -> 26
+  // (0.265 -> 0.213), c3_F14_00036 1 -> 2 inverted (min SJ -0.001 -> -0.718); sphere_coarse
+  // goes one step further (through 941, 942, 943; refused where the last merge folds a face of
+  // hex 933). So chains are off by default.
+  uint32_t through_max = 1;
   // Such a step may also fold faces of other hexes whose diagonal its merges join (those hexes,
   // and the ones across, become wedges, as fold_knot_faces does for knots), as long as it
   // leaves no more wedges than it removes. Off: such a merge is refused.
