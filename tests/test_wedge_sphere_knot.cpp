@@ -364,24 +364,26 @@ TEST_CASE("sphere knot: the knot search goes on through wedges, every such state
   CHECK(snap.same_as(s));
 }
 
-TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through wedges, every step valid") {
+namespace {
+
+// What `stc weave` does with a plantri surface: closings tested with ro, the kept one (saved in
+// `woven`) resolved, here again with t watching: every step valid, a mesh at the end. False
+// when the shared surfaces are absent.
+bool resolve_kept_closing(const char* name, const ResolveOptions& ro, Stc& s, StcSnapshot& woven,
+                          ThroughWatch& t) {
   Mesh m;
   Diag d;
-  if (read_obj(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00009.obj", m, d) != Status::ok) {
+  const std::string path = std::string(STC_SHARED_DIR "/surfaces/plantri/") + name + ".obj";
+  if (read_obj(path.c_str(), m, d) != Status::ok) {
     MESSAGE("skipped: ../shared/surfaces/plantri is absent");
-    return;
+    return false;
   }
-  // What `stc weave` does: closings tested with these options, then the kept one resolved.
-  ResolveOptions ro;
   WeaveOptions wo;
   wo.resolve = &ro;
-  Stc s;
   WeaveReport wr;
   REQUIRE_OK(weave(m, wo, s, wr, d));
   CHECK(wr.closings_resolved > 0);
-  StcSnapshot woven;
   REQUIRE_OK(woven.save(s, d));
-  ThroughWatch t;
   ResolveOptions ro2 = ro;
   ro2.wedge.on_step = &ThroughWatch::on_step;
   ro2.wedge.user = &t;
@@ -389,10 +391,22 @@ TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through we
   REQUIRE_OK(resolve_wedges(s, ro2, r, d));
   CHECK(t.v.errors.empty());
   CHECK(t.errors.empty());
-  CHECK(t.through > 0);
   CHECK(r.collapsed + r.driven + r.met == r.wedges);
   check_resolved(s);
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through wedges, every step valid") {
+  ResolveOptions ro;
+  Stc s;
+  StcSnapshot woven;
+  ThroughWatch t;
+  if (!resolve_kept_closing("c3_F14_00009", ro, s, woven, t)) return;
+  CHECK(t.through > 0);
   // Without the move that closing does not resolve.
+  Diag d;
   REQUIRE_OK(woven.restore(s, d));
   ResolveOptions off = ro;
   off.wedge.collapse_through_wedges = false;
@@ -460,28 +474,11 @@ TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one st
 }
 
 TEST_CASE("through: with chains, c3_F14_00032's kept closing resolves by a collapse through a chain of wedges, every step valid") {
-  Mesh m;
-  Diag d;
-  if (read_obj(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00032.obj", m, d) != Status::ok) {
-    MESSAGE("skipped: ../shared/surfaces/plantri is absent");
-    return;
-  }
   ResolveOptions ro;
   ro.wedge.through_max = 8;
-  WeaveOptions wo;
-  wo.resolve = &ro;
   Stc s;
-  WeaveReport wr;
-  REQUIRE_OK(weave(m, wo, s, wr, d));
+  StcSnapshot woven;
   ThroughWatch t;
-  ResolveOptions ro2 = ro;
-  ro2.wedge.on_step = &ThroughWatch::on_step;
-  ro2.wedge.user = &t;
-  ResolutionReport r;
-  REQUIRE_OK(resolve_wedges(s, ro2, r, d));
-  CHECK(t.v.errors.empty());
-  CHECK(t.errors.empty());
+  if (!resolve_kept_closing("c3_F14_00032", ro, s, woven, t)) return;
   CHECK(t.chained > 0);
-  CHECK(r.collapsed + r.driven + r.met == r.wedges);
-  check_resolved(s);
 }
