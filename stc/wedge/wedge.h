@@ -168,6 +168,7 @@ struct WedgeStep {
   bool resolved = false;         // the wedge left the mesh (no wedge follows)
   bool through = false;          // collapse_wedge went on through the wedge across its base (the
                                  // base lay on its side): next is this wedge's, second that one's
+  uint32_t through_wedges = 0;   // with through: the wedges gone through or met (1: that one)
   Wedge next;                    // the wedge after the step, when !resolved (and not pillow)
   Wedge second;                  // collapse_interior_face: the other wedge; collapse_wedge: the
                                  // wedge it met (both resolved)
@@ -200,9 +201,23 @@ struct WedgeOptions {
   // wedge moves one hex sideways, the collapsing one on along its chord). Off: unsupported.
   // Measured (plantri survey, default mode): 73 of 74 meshes the same; c3_F14_00009 keeps a
   // closing that now resolves (82 hexes, was 99; 10 quads changed, was 14; min SJ 0.030, was
-  // 0.056; no inverted hex either way). sphere_coarse still has no path (its first step would
-  // give a z face to a wedge).
+  // 0.056; no inverted hex either way). sphere_coarse: the face across 941 lies on the wedge
+  // 942; with chains (through_max) the step goes through 941, 942 and 943 and is refused where
+  // its last merge would fold a face of another hex.
   bool collapse_through_wedges = true;
+  // The most wedges one such step goes through (a face it would open lies on a side of another
+  // wedge: through that one too, its z moving sideways) or meets (the face is that wedge's base,
+  // its apex over the merged diagonal: it goes); 1 (or 0): only the wedge across the base; at
+  // most 8. Measured with 8 (plantri and gmsh survey, default mode): 77 of 80 the same, and no
+  // more meshes; c3_F14_00032 34 -> 17 hexes (min SJ 0.074 -> 0.045), c3_F14_00031 20 -> 26
+  // (0.265 -> 0.213), c3_F14_00036 1 -> 2 inverted (min SJ -0.001 -> -0.718); sphere_coarse
+  // goes one step further (through 941, 942, 943; refused where the last merge folds a face of
+  // hex 933). So chains are off by default.
+  uint32_t through_max = 1;
+  // Such a step may also fold faces of other hexes whose diagonal its merges join (those hexes,
+  // and the ones across, become wedges, as fold_knot_faces does for knots), as long as it
+  // leaves no more wedges than it removes. Off: such a merge is refused.
+  bool through_fold_faces = false;
 };
 
 // The end of every operation (shared by the wedge files): rebuilds the dual, validates (when
@@ -242,7 +257,9 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // merged diagonal joins two surface nodes; unsupported when the two wedges are also glued
 // across a side face, or when the previous hex is a wedge whose base chord is another (this base
 // face is its side face) and going on through it (WedgeOptions::collapse_through_wedges) is off
-// or not handled (a face it would open lies on a wedge).
+// or not handled: a face it would open lies on a wedge's z face, on a wedge beyond
+// through_max, on a wedge's base out of line, or inside the collapse otherwise. Going through
+// a chain of wedges (a face opened on a side of the next one), step.through_wedges says how many.
 Status collapse_wedge(Stc& s, const Wedge& w, const WedgeOptions& o, WedgeStep& step, Diag& d);
 
 // Collapses two wedges glued to each other across a side pair (the two faces sharing a blade
