@@ -1,6 +1,6 @@
 // Tests of smooth_mesh: a box stays exact, randomly tangled boxes and the shared gmsh sphere are
 // untangled with the boundary fixed, determinism, input errors; results cross-checked by
-// check_hex_mesh and ../shared/tools/hexcheck.py.
+// check_hex_mesh and ../shared/tools/hexcheck.py; the global untangler (untangle.h) on its own.
 #include <doctest/doctest.h>
 #include <sys/stat.h>
 
@@ -12,6 +12,7 @@
 #include "io_exodus/exodus_io.h"
 #include "stc/geom/mesh_check.h"
 #include "stc/geom/smooth.h"
+#include "stc/geom/untangle.h"
 
 using namespace stc;
 using namespace stc::geom;
@@ -380,6 +381,7 @@ TEST_CASE("untangling sweeps after the optimiser: a tangled mesh from a weave") 
   plain.laplacian_iterations = 20;
   plain.untangle_iterations = 0;
   plain.maxmin_sweeps = 0;  // the untangling sweeps alone; the max-min pass is checked below
+  plain.global_untangle = false;  // and the global untangler at the end of this file
   const SmoothReport p = smooth(m, fixed, plain);
   MESSAGE("optimiser only: " << figures(p) << ", kept state " << int(p.kept));
   CHECK(p.inverted_before == 31);
@@ -633,4 +635,160 @@ TEST_CASE("boundary nodes marked 2 slide on the given surface and untangle what 
   // The other boundary nodes did not move.
   for (NodeId n : m.xyz.ids())
     if (fixed[n.idx()] == 1) CHECK(memcmp(&m.xyz[n], &start.xyz[n], sizeof(Vec3)) == 0);
+}
+
+namespace {
+
+UntangleReport untangle(Mesh& m, const Vec<uint8_t>& fixed, const UntangleOptions& o) {
+  UntangleReport r;
+  Diag d;
+  REQUIRE_MESSAGE(untangle_mesh(m, fixed, o, r, d) == Status::ok, d.message());
+  return r;
+}
+
+std::string figures(const UntangleReport& r) {
+  char b[300];
+  snprintf(b, sizeof b,
+           "%zu free nodes, %zu corners: inverted corners %zu -> %zu, min det %.3g -> %.3g, "
+           "%u minimisations, %zu L-BFGS steps, %zu evaluations, last eps %.3g",
+           r.free_nodes, r.corners, r.inverted_before, r.inverted_after, r.min_det_before,
+           r.min_det_after, r.outer, r.lbfgs_steps, r.evaluations, r.eps_last);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("global untangler: a box is a minimum (nodes in place, scaled Jacobian 1)") {
+  Mesh m, orig;
+  make_box(m, 4);
+  Diag d;
+  REQUIRE(orig.copy_from(m, d) == Status::ok);
+  const Vec<uint8_t> fixed = boundary_fixed(m);
+  const UntangleReport r = untangle(m, fixed, UntangleOptions());
+  MESSAGE("box 4^3: " << figures(r));
+  CHECK(r.free_nodes == 27);
+  CHECK(r.inverted_before == 0);
+  CHECK(r.inverted_after == 0);
+  CHECK(r.min_det_after >= 1.0 - 1e-12);
+  for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &orig.xyz[n], sizeof(Vec3)) == 0);
+  QualityStats q;
+  mesh_quality(m, q);
+  CHECK(q.min == 1.0);
+}
+
+TEST_CASE("global untangler: a randomly tangled box, boundary fixed, deterministic") {
+  Mesh m;
+  make_box(m, 6);
+  const Vec<uint8_t> fixed = boundary_fixed(m);
+  perturb(m, fixed, 1.5, 7);
+  Mesh start;
+  Diag d;
+  REQUIRE(start.copy_from(m, d) == Status::ok);
+  QualityStats q0, q1;
+  mesh_quality(m, q0);
+  const UntangleReport r = untangle(m, fixed, UntangleOptions());
+  mesh_quality(m, q1);
+  MESSAGE("box 6^3, interior nodes moved by up to 1.5 h: " << figures(r) << "; inverted hexes "
+          << q0.inverted << " -> " << q1.inverted << ", min scaled Jacobian " << q0.min << " -> "
+          << q1.min);
+  REQUIRE(q0.inverted > 20);
+  CHECK(r.inverted_before > 0);
+  CHECK(r.inverted_after == 0);
+  CHECK(q1.inverted == 0);
+  CHECK(q1.min > 0.5);
+  CHECK(r.fixed_inverted == 0);
+  for (NodeId n : m.xyz.ids())
+    if (fixed[n.idx()]) CHECK(memcmp(&m.xyz[n], &start.xyz[n], sizeof(Vec3)) == 0);
+  Mesh again;
+  REQUIRE(again.copy_from(start, d) == Status::ok);
+  (void)untangle(again, fixed, UntangleOptions());
+  for (NodeId n : m.xyz.ids()) CHECK(memcmp(&m.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
+}
+
+TEST_CASE("global untangler: a corner with four fixed nodes is counted and left") {
+  // A box 2^3: the corner of hex 0 at node (0,0,0) has the frame (1,0,0), (0,1,0), (0,0,1),
+  // all boundary nodes. Moving the fixed node (1,0,0) to (-0.5, 0.5, 0.3) inverts that corner
+  // (and another one with no free node) whatever the one interior node does: the untangler
+  // counts them apart and leaves them as they are.
+  Mesh m;
+  make_box(m, 2);
+  const Vec<uint8_t> fixed = boundary_fixed(m);
+  m.xyz[NodeId(1u)] = Vec3{-0.5, 0.5, 0.3};
+  Vec3 p[8];
+  hex_points(m, HexId(0u), p);
+  REQUIRE(corner_scaled_jacobian(p, 0) <= 0);
+  const UntangleReport r = untangle(m, fixed, UntangleOptions());
+  MESSAGE("box 2^3 with a folded boundary corner: " << figures(r) << ", fixed inverted corners "
+          << r.fixed_inverted);
+  CHECK(r.fixed_inverted >= 1);
+  hex_points(m, HexId(0u), p);
+  CHECK(corner_scaled_jacobian(p, 0) <= 0);
+  // The corners the interior node is in are counted apart and are no worse at the end.
+  CHECK(r.inverted_after <= r.inverted_before);
+}
+
+TEST_CASE("global untangler in smooth_mesh: the tangled weave of c3_F12_00000") {
+  // The 52-hex weave above (31 inverted hexes at the weave's placement, boundary fixed): the
+  // default smoothing with and without the global untangler. With it the result must have fewer
+  // inverted hexes (measured 2026-12-21: see the message), and be deterministic.
+#ifndef NDEBUG
+  // About 7 s of Release time (three smoothings), ~50x that unoptimised.
+  MESSAGE("debug build: the global untangler on the c3_F12_00000 weave runs in Release only");
+  return;
+#endif
+  const std::string path = std::string(STC_SOURCE_DIR) + "/tests/data/woven_c3_F12_00000_tangled.exo";
+  Mesh start;
+  Diag d;
+  REQUIRE_MESSAGE(exo::read_exodus(path.c_str(), start, d) == Status::ok, d.message());
+  const Vec<uint8_t> fixed = boundary_fixed(start);
+  Mesh a, b;
+  REQUIRE(a.copy_from(start, d) == Status::ok);
+  REQUIRE(b.copy_from(start, d) == Status::ok);
+  const UntangleReport u = untangle(a, fixed, UntangleOptions());
+  QualityStats qa;
+  mesh_quality(a, qa);
+  MESSAGE("untangler alone: " << figures(u) << "; inverted hexes " << qa.inverted
+          << ", min scaled Jacobian " << qa.min);
+  CHECK(u.inverted_after < u.inverted_before);
+  SmoothOptions off;
+  off.laplacian_iterations = 20;
+  off.global_untangle = false;
+  SmoothOptions on = off;
+  on.global_untangle = true;
+  REQUIRE(a.copy_from(start, d) == Status::ok);
+  const SmoothReport r0 = smooth(a, fixed, off);
+  const SmoothReport r1 = smooth(b, fixed, on);
+  MESSAGE("smoothing without the global untangler: " << figures(r0) << "; with it: " << figures(r1)
+          << ", " << r1.global_untangles << " runs, " << r1.global_steps << " L-BFGS steps, "
+          << r1.global_seconds << " s, kept state " << int(r1.kept));
+  CHECK(r0.global_untangles == 0);
+  CHECK(r1.global_untangles >= 1);
+  CHECK(r1.inverted_after < r0.inverted_after);
+  MeshCheckReport cr;
+  REQUIRE(check_hex_mesh(b, nullptr, cr, d) == Status::ok);
+  CHECK(cr.valid);
+  CHECK(cr.quality.inverted == r1.inverted_after);
+  CHECK(cr.quality.min == r1.min_sj_after);
+  for (NodeId n : b.xyz.ids())
+    if (fixed[n.idx()]) CHECK(memcmp(&b.xyz[n], &start.xyz[n], sizeof(Vec3)) == 0);
+  Mesh again;
+  REQUIRE(again.copy_from(start, d) == Status::ok);
+  (void)smooth(again, fixed, on);
+  for (NodeId n : b.xyz.ids()) CHECK(memcmp(&b.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
+}
+
+TEST_CASE("global untangler: input errors") {
+  Mesh m;
+  make_box(m, 2);
+  Vec<uint8_t> fixed = boundary_fixed(m);
+  UntangleReport r;
+  Diag d;
+  Vec<uint8_t> short_fixed;
+  REQUIRE(short_fixed.assign(3, 0u));
+  CHECK(untangle_mesh(m, short_fixed, UntangleOptions(), r, d) == Status::invalid_argument);
+  CHECK(std::string(d.message()).find("3 entries for 27 nodes") != std::string::npos);
+  UntangleOptions bad;
+  bad.theta = 1.0;
+  CHECK(untangle_mesh(m, fixed, bad, r, d) == Status::invalid_argument);
+  CHECK(std::string(d.message()).find("theta 1") != std::string::npos);
 }

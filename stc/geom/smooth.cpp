@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "stc/core/hex_table.h"
+#include "stc/geom/untangle.h"
 
 namespace stc {
 namespace geom {
@@ -880,6 +881,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   double best_mean = r.before.mean;
   uint8_t best_kept = 0;
   bool best_is_current = true;
+  uint32_t best_updates = 0;
   // A state whose nodes left the input's bounding box grown by its diagonal on every side is
   // no candidate: the untangling function is scale-free per node, and sweep after sweep of
   // moves of up to an edge length can blow a patch up until the scaled Jacobians overflow (to
@@ -918,6 +920,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
       best_mean = q.mean;
       best_kept = stage;
       best_is_current = true;
+      ++best_updates;
       return best.copy_from(m.xyz);
     }
     best_is_current = false;
@@ -969,6 +972,40 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   optimise();
   mesh_quality(m, r.after);
   if (!consider(3, r.after)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+
+  // The global untangler (smooth.h) from the best state, then the optimiser from its result
+  // when that is the best state. Sliding nodes are fixed for it.
+  Vec<uint8_t> held(m.xyz.raw().alloc());
+  uint32_t untangled_at = 0;  // best_updates after the last run: the same start gives the same end
+  const auto untangle_globally = [&]() -> Status {
+    if (!o.global_untangle || !r.free_nodes || !best_inverted) return Status::ok;
+    if (r.global_untangles && untangled_at == best_updates) return Status::ok;
+    if (!best_is_current) (void)m.xyz.copy_from(best);
+    if (held.empty()) {
+      if (!held.resize(m.xyz.size()))
+        return d.fail(Status::out_of_memory, "out of memory for the flags of %zu nodes", m.xyz.size());
+      for (uint32_t v = 0; v < m.xyz.size(); ++v) held[v] = s.free_node(v) && !s.sliding(v) ? 0 : 1;
+    }
+    const Clock::time_point tg = Clock::now();
+    UntangleReport ur;
+    STC_TRY(untangle_mesh(m, held, o.untangle, ur, d));
+    ++r.global_untangles;
+    r.global_steps += ur.lbfgs_steps;
+    r.global_fixed_inverted = ur.fixed_inverted;
+    QualityStats q;
+    mesh_quality(m, q);
+    if (!consider(2, q)) return d.fail(Status::out_of_memory, "out of memory for node positions");
+    r.global_seconds += seconds_since(tg);
+    if (best_kept == 2 && best_is_current) {
+      optimise();
+      mesh_quality(m, r.after);
+      if (!consider(4, r.after))
+        return d.fail(Status::out_of_memory, "out of memory for node positions");
+    }
+    untangled_at = best_updates;
+    return Status::ok;
+  };
+  STC_TRY(untangle_globally());
 
   // Inverted hexes left: rounds of untangling sweeps, then the optimiser once more from the
   // best sweep of the round. Each round starts from the best state so far with a fifth of the
@@ -1025,6 +1062,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     mesh_quality(m, r.after);
     if (!consider(4, r.after, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
   }
+  if (r.global_untangles) STC_TRY(untangle_globally());  // what the rounds and restarts left
   // Local max-min (smooth.h) on the best state: the nodes of the hexes below maxmin_threshold
   // and their ring, one at a time. Its moves never lower the mesh's min nor invert a hex, so
   // the state replaces the best when strictly better and keeps the best's stage.

@@ -8,6 +8,7 @@
 #include "stc/core/vec.h"
 #include "stc/geom/quality.h"
 #include "stc/geom/surface_place.h"
+#include "stc/geom/untangle.h"
 #include "stc/mesh/mesh.h"
 
 namespace stc {
@@ -116,6 +117,12 @@ struct SmoothOptions {
   // -1e-8) and stop there, which both searches, and the untangling function, reach but not cross.
   double maxmin_joint_threshold = 0.01;
   size_t maxmin_budget = 40000000;
+  // Global untangling (untangle.h: Garanzha's foldover-free energy, L-BFGS over all free nodes
+  // at once; sliding nodes stay put), run from the best state when the first optimiser run
+  // leaves inverted hexes, and again before the max-min pass when the rounds and restarts still
+  // leave some; each time the optimiser follows from its result when that is the best state.
+  bool global_untangle = true;
+  UntangleOptions untangle;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser
   // sweeps make for them is taken in the surface's tangent plane, projected onto the surface,
   // and kept only when the projected position still improves the node's objective; the
@@ -143,10 +150,14 @@ struct SmoothReport {
   double last_max_move = 0;             // largest relative move of the last optimiser sweep
   bool laplacian_converged = false;     // the Laplacian stopped by the tolerance
   bool converged = false;               // the optimiser stopped by the tolerance
-  // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep,
-  // 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
+  // Which state was kept: 0 the input, 1 after the Laplacian, 2 after an untangling sweep or
+  // the global untangler, 3 the end of the optimiser (the usual case), 4 the optimiser's second run, after untangling.
   // The max-min pass refines the state kept and leaves this as it was.
   uint8_t kept = 3;
+  uint32_t global_untangles = 0;          // runs of the global untangler
+  size_t global_steps = 0;                // their L-BFGS steps
+  size_t global_fixed_inverted = 0;       // inverted corners with no free node (last run)
+  double global_seconds = 0;
   uint32_t maxmin_sweeps = 0;            // max-min sweeps done
   size_t maxmin_moves = 0, maxmin_evals = 0;  // moves, corner evaluations
   double maxmin_seconds = 0;
