@@ -777,6 +777,26 @@ TEST_CASE("global untangler in smooth_mesh: the tangled weave of c3_F12_00000") 
   for (NodeId n : b.xyz.ids()) CHECK(memcmp(&b.xyz[n], &again.xyz[n], sizeof(Vec3)) == 0);
 }
 
+TEST_CASE("global untangler: not run where the optimiser untangles") {
+  // It runs only when the first optimiser run leaves inverted hexes: a mesh the optimiser
+  // untangles keeps its result bit for bit.
+  Mesh a, b;
+  make_box(a, 8);
+  const Vec<uint8_t> fixed = boundary_fixed(a);
+  perturb(a, fixed, 0.45, 20240601);
+  Diag d;
+  REQUIRE(b.copy_from(a, d) == Status::ok);
+  SmoothOptions on, off;
+  off.global_untangle = false;
+  const SmoothReport r1 = smooth(a, fixed, on);
+  const SmoothReport r0 = smooth(b, fixed, off);
+  REQUIRE(r1.inverted_before > 0);
+  CHECK(r1.inverted_after == 0);
+  CHECK(r1.global_untangles == 0);
+  CHECK(r1.min_sj_after == r0.min_sj_after);
+  for (NodeId n : a.xyz.ids()) CHECK(memcmp(&a.xyz[n], &b.xyz[n], sizeof(Vec3)) == 0);
+}
+
 TEST_CASE("global untangler: input errors") {
   Mesh m;
   make_box(m, 2);

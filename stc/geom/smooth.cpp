@@ -1062,7 +1062,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     mesh_quality(m, r.after);
     if (!consider(4, r.after, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
   }
-  if (r.global_untangles) STC_TRY(untangle_globally());  // what the rounds and restarts left
+  STC_TRY(untangle_globally());  // what the rounds and restarts left, if they changed the best
   // Local max-min (smooth.h) on the best state: the nodes of the hexes below maxmin_threshold
   // and their ring, one at a time. Its moves never lower the mesh's min nor invert a hex, so
   // the state replaces the best when strictly better and keeps the best's stage.

@@ -37,7 +37,9 @@ namespace geom {
 // inverted corner could overflow) and accept any step that lowers their objective.
 // Whatever the phases do, the result is the best state seen (fewest inverted hexes, then the
 // highest min scaled Jacobian) among the input, the end of each phase and each untangling
-// sweep: smoothing never returns a mesh worse than it was given. Last, a local max-min pass
+// sweep: smoothing never returns a mesh worse than it was given. Where the first optimiser run
+// leaves inverted hexes, a global untangler (untangle.h, global_untangle below) moves all the
+// free nodes at once, and the optimiser follows. Last, a local max-min pass
 // (maxmin_* below) lifts the worst corners of the best state where the mean-ratio objective and
 // the untangling function, which both stop at or near det = 0, leave them just below zero.
 struct SmoothOptions {
@@ -119,8 +121,13 @@ struct SmoothOptions {
   size_t maxmin_budget = 40000000;
   // Global untangling (untangle.h: Garanzha's foldover-free energy, L-BFGS over all free nodes
   // at once; sliding nodes stay put), run from the best state when the first optimiser run
-  // leaves inverted hexes, and again before the max-min pass when the rounds and restarts still
-  // leave some; each time the optimiser follows from its result when that is the best state.
+  // leaves inverted hexes, and again before the max-min pass when the rounds and restarts
+  // changed the best state and inverted hexes are left; each time the optimiser follows from
+  // its result when that is the best state. Plantri survey (74 surfaces, stc weave): 62 -> 67
+  // meshes without an inverted hex, 30 -> 14 inverted hexes, worst min scaled Jacobian -0.735 ->
+  // -0.502, median 0.1295 -> 0.1264. Run after the rounds instead (a mesh they untangle keeps
+  // their result): 66 meshes, 18 inverted, median 0.1283; 200 minimisations instead of 40
+  // (untangle.h): 67, 13, median 0.1198, more time.
   bool global_untangle = true;
   UntangleOptions untangle;
   // Nodes with fixed[i] == 2 slide on this surface: each move the untangling and optimiser

@@ -25,7 +25,10 @@ namespace geom {
 // free node, mu = (1 - sigma) chi(D-, eps); eps = 2 sqrt(mu (mu - D-)) when D- < mu, else
 // eps_min (the true barrier once everything is positive).
 struct UntangleOptions {
-  uint32_t outer_iterations = 40;   // eps updates (minimisations)
+  // eps updates (minimisations). On the tangled weave of c3_F12_00000 alone (boundary fixed,
+  // tests/data) 40 leave 18 inverted hexes, 200 leave 2 (eps still decreasing); in smooth_mesh,
+  // where the other phases follow, 200 did not do better on the plantri survey (smooth.h).
+  uint32_t outer_iterations = 40;
   uint32_t lbfgs_iterations = 150;  // L-BFGS steps per minimisation
   uint32_t history = 8;             // L-BFGS pairs kept
   double theta = 1.0 / 128;         // weight of the volume term
