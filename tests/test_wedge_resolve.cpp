@@ -206,7 +206,7 @@ TEST_CASE("resolve: the C API weaves plantri surfaces and resolves their wedges"
     memset(&o, 0, sizeof o);
     o.struct_size = sizeof o;
     o.allow_wedges = 1;
-    o.max_seconds = 30;
+    o.max_seconds = 600;  // a guard only: the ASan build on a loaded machine took over 30 s
     stc_weave_report rep;
     memset(&rep, 0, sizeof rep);
     rep.struct_size = sizeof rep;
