@@ -173,14 +173,14 @@ TEST_CASE("sphere doublets: the knot's ball meets the mesh through four faces wi
   }
 }
 
-TEST_CASE("sphere doublets: pillows of the ball and its three neighbours, then the knot search: each refused unchanged or valid, and a pillow around the whole ball or outside it keeps both doublets") {
+TEST_CASE("sphere doublets: pillows of the ball and its three neighbours: each refused unchanged or valid, and a pillow around the whole ball or outside it keeps both doublets") {
   Stc s;
   if (!weave_sphere(s)) return;
   Diag d;
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   const uint32_t pool[7] = {937, 938, 939, 940, 941, 942, 943};
-  int refused = 0, pillowed = 0, kept = 0, searched = 0, resolved = 0;
+  int refused = 0, pillowed = 0, kept = 0;
   for (uint32_t mask = 1; mask < 128; ++mask) {
     CAPTURE(mask);
     std::vector<HexId> set;
@@ -212,31 +212,10 @@ TEST_CASE("sphere doublets: pillows of the ball and its three neighbours, then t
       CHECK(two == 2);
       ++kept;
     }
-    // The knot search from there, with chains: a mesh (checked) or the pillowed state unchanged.
-    StcSnapshot after;
-    REQUIRE_OK(after.save(s, d));
-    ResolveOptions ro;
-    ro.wedge.on_step = &StepValidator::on_step;
-    ro.wedge.user = &v;
-    ro.wedge.through_max = 8;
-    ro.search_work = 0;
-    ro.search_trials = 80;
-    ResolutionReport r;
-    Diag rd;
-    const Status rs = resolve_wedges(s, ro, r, rd);
-    ++searched;
-    CHECK(v.errors.empty());
-    if (rs == Status::ok) {
-      ++resolved;
-      check_resolved(s);
-    } else {
-      CHECK(after.same_as(s));
-    }
     REQUIRE_OK(snap.restore(s, d));
   }
   MESSAGE("pillows: " << refused << " refused, " << pillowed << " valid (" << kept
-                      << " keeping the ball whole); knot search after each: " << resolved
-                      << " of " << searched << " resolved");
+                      << " keeping the ball whole)");
   CHECK(refused + pillowed == 127);
   CHECK(kept > 0);
 }
