@@ -20,21 +20,6 @@ using namespace stc::wedgetest;
 #ifdef NDEBUG
 namespace {
 
-const std::string kSphere = STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj";
-
-bool weave_sphere(Stc& s) {
-  Mesh m;
-  Diag d;
-  if (read_obj(kSphere.c_str(), m, d) != Status::ok) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return false;
-  }
-  WeaveOptions plain;
-  WeaveReport wr;
-  REQUIRE_OK(weave(m, plain, s, wr, d));
-  return true;
-}
-
 // A face where the wedges' ball meets the rest: the outside hex and the face's corners (1-based
 // node numbers, counterclockwise seen from the ball).
 struct BallFace {
@@ -113,7 +98,7 @@ uint32_t find_root(std::vector<std::pair<uint32_t, uint32_t>>& parent, uint32_t 
 
 TEST_CASE("sphere doublets: the knot's ball meets the mesh through four faces with two valence-2 nodes, and every pairing of them degenerates") {
   Stc s;
-  if (!weave_sphere(s)) return;
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   REQUIRE(count_live_hexes(s) == 943);
   REQUIRE(count_wedge_hexes(s) == 4);
@@ -175,7 +160,7 @@ TEST_CASE("sphere doublets: the knot's ball meets the mesh through four faces wi
 
 TEST_CASE("sphere doublets: pillows of the ball and its three neighbours: each refused unchanged or valid, and a pillow around the whole ball or outside it keeps both doublets") {
   Stc s;
-  if (!weave_sphere(s)) return;
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));

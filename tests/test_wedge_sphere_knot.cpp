@@ -20,26 +20,10 @@ using namespace stc::wedgetest;
 
 namespace {
 
-const std::string kSphere = STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj";
-
-// The weave's first closing (`stc weave` keeps it: none of its tested closings resolves).
-bool weave_sphere(Stc& s) {
-  Mesh m;
-  Diag d;
-  if (read_obj(kSphere.c_str(), m, d) != Status::ok) return false;
-  WeaveOptions plain;
-  WeaveReport wr;
-  REQUIRE_OK(weave(m, plain, s, wr, d));
-  return true;
-}
-
 // The woven sphere, its wedges in ws, and the wedge 940; null (the test is skipped) without the
 // shared surfaces.
 const Wedge* sphere_w940(Stc& s, Vec<Wedge>& ws) {
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return nullptr;
-  }
+  if (!weave_sphere_coarse(s)) return nullptr;
   Diag d;
   REQUIRE_OK(find_wedges(s, ws, d));
   for (const Wedge& w : ws)
@@ -84,10 +68,7 @@ std::string side_role(const Stc& s, const Vec<Wedge>& ws, const Wedge& w, int k)
 
 TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse left unhandled") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   REQUIRE(count_live_hexes(s) == 943);
   Vec<Wedge> ws;
@@ -162,10 +143,7 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
 
 TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, and the same case comes back") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   Vec<Wedge> ws;
   REQUIRE_OK(find_wedges(s, ws, d));
@@ -265,10 +243,7 @@ TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and t
 
 TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after the knot collapses") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   Vec<Wedge> ws;
   REQUIRE_OK(find_wedges(s, ws, d));
@@ -340,10 +315,7 @@ struct ThroughWatch {
 
 TEST_CASE("sphere knot: the knot search goes on through wedges, every such state valid") {
   Stc s;
-  if (!weave_sphere(s)) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return;
-  }
+  if (!weave_sphere_coarse(s)) return;
   Diag d;
   StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));

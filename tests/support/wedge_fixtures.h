@@ -1,5 +1,5 @@
 // Shared pieces of the wedge tests (tests/test_wedge_*.cpp): REQUIRE_OK, the 4x4x4 box STC and
-// its hex and node numbering, the per-step validation, and the checks of a resolved state.
+// its hex and node numbering, the woven gmsh sphere_coarse, the per-step validation, and the checks of a resolved state.
 // Header-only: only tests/test_*.cpp are compiled. Tests may use the standard library.
 #pragma once
 #include <doctest/doctest.h>
@@ -10,6 +10,8 @@
 #include "stc/check/check.h"
 #include "stc/dual/stc.h"
 #include "stc/geom/mesh_check.h"
+#include "stc/io/surface_io.h"
+#include "stc/weave/weave.h"
 #include "stc/wedge/wedge.h"
 #include "box.h"
 
@@ -33,6 +35,21 @@ inline void build_box(Stc& s) {
   REQUIRE(testmesh::make_box(m, 4, 4, 4));
   Diag d;
   REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
+}
+
+// gmsh sphere_coarse woven by the weave's first closing (`stc weave` keeps it: none of its tested
+// closings resolves); false, with a message, when the shared surfaces are absent.
+inline bool weave_sphere_coarse(Stc& s) {
+  Mesh m;
+  Diag d;
+  if (read_obj(STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj", m, d) != Status::ok) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return false;
+  }
+  WeaveOptions plain;
+  WeaveReport wr;
+  REQUIRE_OK(weave(m, plain, s, wr, d));
+  return true;
 }
 
 // The validator of one step, from the test itself: check_wedge_state while wedges are left,
