@@ -425,6 +425,10 @@ Status check_wedge_state(const Stc& s, Diag& d) {
   Vec<uint64_t> blades(s.alloc());
   if (!znode.assign(nn, uint8_t(0)))
     return d.fail(Status::out_of_memory, "out of memory checking wedges");
+  // A node pair as one key, the smaller id in the high half.
+  auto pair_key = [](uint32_t a, uint32_t b) {
+    return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+  };
   // Every open link is the z face of a wedge; every wedge has one.
   for (uint32_t h = 0; h < nh; ++h) {
     const HexId hid(h);
@@ -443,9 +447,8 @@ Status check_wedge_state(const Stc& s, Diag& d) {
                       is_wedge(s, hid) ? why.message() : "");
       for (int k = 0; k < 4; ++k) znode[s.hex_nodes[hid].n[hex::kFaceCorners[f][k]].idx()] = 1;
       for (int k = 0; k < 2; ++k) {
-        const NodeId a = w.apex, b = w.blade_end[k];
-        const uint64_t key = a < b ? (uint64_t(a.idx()) << 32 | b.idx()) : (uint64_t(b.idx()) << 32 | a.idx());
-        if (!blades.push_back(key)) return d.fail(Status::out_of_memory, "out of memory");
+        if (!blades.push_back(pair_key(w.apex.idx(), w.blade_end[k].idx())))
+          return d.fail(Status::out_of_memory, "out of memory");
       }
     }
     if (is_wedge(s, hid) && open != 1)
@@ -461,13 +464,17 @@ Status check_wedge_state(const Stc& s, Diag& d) {
     if (D.loop_flags[l] & kLoopOpen)
       return d.fail(Status::invalid_stc, "invariant 'loop-closed' broken: loop %u is open",
                     l.idx() + 1);
+  // Whether a node pair (pair_key) is a wedge's blade edge.
+  auto is_blade = [&blades](uint64_t key) {
+    for (uint64_t b : blades)
+      if (b == key) return true;
+    return false;
+  };
   // Open 2-cell chains are blade 2-cells.
   for (EdgeId e : D.edge_boundary.ids()) {
     if (D.edge_boundary[e] != kTwoCellOpen) continue;
     const uint64_t key = uint64_t(D.edge_a[e].idx()) << 32 | D.edge_b[e].idx();
-    bool blade = false;
-    for (uint64_t b : blades) blade |= b == key;
-    if (!blade)
+    if (!is_blade(key))
       return d.fail(Status::invalid_stc,
                     "invariant 'wedge-two-cell' broken: 2-cell %u (nodes %u-%u) ends on an open "
                     "link but is no wedge's blade edge",
@@ -479,15 +486,12 @@ Status check_wedge_state(const Stc& s, Diag& d) {
     Vec<uint64_t> pairs(s.alloc());
     if (!pairs.resize(D.num_edges())) return d.fail(Status::out_of_memory, "out of memory");
     for (EdgeId e : D.edge_a.ids()) {
-      const uint32_t a = D.edge_a[e].idx(), b = D.edge_b[e].idx();
-      pairs[e.idx()] = a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+      pairs[e.idx()] = pair_key(D.edge_a[e].idx(), D.edge_b[e].idx());
     }
     std::sort(pairs.data(), pairs.data() + pairs.size());
     for (size_t i = 1; i < pairs.size(); ++i) {
       if (pairs[i] != pairs[i - 1]) continue;
-      bool blade = false;
-      for (uint64_t b : blades) blade |= b == pairs[i];
-      if (!blade)
+      if (!is_blade(pairs[i]))
         return d.fail(Status::invalid_stc,
                       "invariant 'two-cell-distinct' broken: the mesh edge %u-%u is on two "
                       "2-cells and is no wedge's blade edge",
