@@ -1,5 +1,5 @@
 // Shared pieces of the wedge tests (tests/test_wedge_*.cpp): REQUIRE_OK, the 4x4x4 box STC and
-// its hex and node numbering, the woven gmsh sphere_coarse, the per-step validation, and the checks of a resolved state.
+// its hex and node numbering, the woven gmsh sphere_coarse and cube_coarse, the per-step validation, and the checks of a resolved state.
 // Header-only: only tests/test_*.cpp are compiled. Tests may use the standard library.
 #pragma once
 #include <doctest/doctest.h>
@@ -50,6 +50,39 @@ inline bool weave_sphere_coarse(Stc& s) {
   WeaveReport wr;
   REQUIRE_OK(weave(m, plain, s, wr, d));
   return true;
+}
+
+// gmsh cube_coarse (144 quads) woven by the weave's first closing, as for the sphere (`stc weave`
+// keeps it: none of its tested closings resolves); false, with a message, without the surfaces.
+inline bool weave_cube_coarse(Stc& s) {
+  Mesh m;
+  Diag d;
+  if (read_obj(STC_SHARED_DIR "/surfaces/gmsh/cube_coarse.obj", m, d) != Status::ok) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
+    return false;
+  }
+  WeaveOptions plain;
+  WeaveReport wr;
+  REQUIRE_OK(weave(m, plain, s, wr, d));
+  return true;
+}
+
+// What face of which wedge of ws a link reaches: "hex N side a".."side d", "hex N base", "hex N
+// z"; "hex N" for a hex that is no wedge of ws; "quad" or "open". (Hex numbers 1-based.)
+inline std::string wedge_role(const Stc& s, const Vec<Wedge>& ws, Link l) {
+  if (l.is_open()) return "open";
+  if (l.is_quad()) return "quad";
+  const HexId h = hex_of(l.half_face());
+  const uint32_t f = local_face(l.half_face());
+  const std::string r = "hex " + std::to_string(h.idx() + 1);
+  for (const Wedge& w : ws) {
+    if (w.hex != h) continue;
+    if (f == w.base_face) return r + " base";
+    if (f == w.z_face) return r + " z";
+    for (int k = 0; k < 4; ++k)
+      if (f == w.sides[k]) return r + " side " + char('a' + k);
+  }
+  return r;
 }
 
 // The validator of one step, from the test itself: check_wedge_state while wedges are left,
