@@ -134,6 +134,21 @@ TEST_CASE("cube knot: the ball meets the mesh through six faces with three valen
     CHECK(shared_edges(fs[p[1]], fs[p[2]]) == 2);
   }
   CHECK(shared_edges(fs[3], fs[4]) == 1);
+  // Each doublet pair, its two shared edges dropped, bounds a 4-cycle: (3 144 189 201),
+  // (3 144 189 192), (3 189 192 201). So the ball is three quads on five nodes (3 and 189 on
+  // all three), an odd count: with every doublet smoothed away (each pair merged into one quad)
+  // it would still bound no hex mesh (six faces a hex, two hexes on an inner face: 6h = 2i + b,
+  // so the boundary count b is even).
+  const std::vector<uint32_t> cycles[3] = {{3, 144, 189, 201}, {3, 144, 189, 192}, {3, 189, 192, 201}};
+  for (int k = 0; k < 3; ++k) {
+    std::vector<uint32_t> u;
+    for (uint32_t x : fs[pairs[k][1]].n) u.push_back(x);
+    for (uint32_t x : fs[pairs[k][2]].n) u.push_back(x);
+    std::sort(u.begin(), u.end());
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+    u.erase(std::remove(u.begin(), u.end(), pairs[k][0]), u.end());
+    CHECK(u == cycles[k]);
+  }
   // Doublets 2 and 139 are surface nodes (2 a corner of the cube), 194 an interior one. Any
   // fill of the ball keeps the six faces (they are the outside hexes'), so a doublet's node
   // keeps two faces on one node pair in its link: no valid mesh. Only moves that change the

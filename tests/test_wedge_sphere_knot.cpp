@@ -32,23 +32,8 @@ const Wedge* sphere_w940(Stc& s, Vec<Wedge>& ws) {
   return nullptr;
 }
 
-// What face of which wedge a link reaches: "hex N side a".."side d", "base", "z"; "hex N" for a
-// hex that is not a wedge of ws, "quad" or "open".
-std::string role(const Stc& s, const Vec<Wedge>& ws, Link l) {
-  if (l.is_open()) return "open";
-  if (l.is_quad()) return "quad";
-  const HexId h = hex_of(l.half_face());
-  const uint32_t f = local_face(l.half_face());
-  std::string r = "hex " + std::to_string(h.idx() + 1);
-  for (const Wedge& w : ws) {
-    if (w.hex != h) continue;
-    if (f == w.base_face) return r + " base";
-    if (f == w.z_face) return r + " z";
-    for (int k = 0; k < 4; ++k)
-      if (f == w.sides[k]) return r + " side " + char('a' + k);
-  }
-  return r;
-}
+// What face of which wedge a link reaches (wedge_fixtures.h).
+std::string role(const Stc& s, const Vec<Wedge>& ws, Link l) { return wedge_role(s, ws, l); }
 
 const Wedge* wedge_at(const Vec<Wedge>& ws, uint32_t hex1) {
   for (const Wedge& w : ws)

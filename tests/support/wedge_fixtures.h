@@ -37,12 +37,13 @@ inline void build_box(Stc& s) {
   REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
 }
 
-// gmsh sphere_coarse woven by the weave's first closing (`stc weave` keeps it: none of its tested
-// closings resolves); false, with a message, when the shared surfaces are absent.
-inline bool weave_sphere_coarse(Stc& s) {
+// A gmsh surface (name without .obj) woven by the weave's first closing; false, with a message,
+// when the shared surfaces are absent.
+inline bool weave_gmsh(const char* name, Stc& s) {
   Mesh m;
   Diag d;
-  if (read_obj(STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj", m, d) != Status::ok) {
+  const std::string path = std::string(STC_SHARED_DIR "/surfaces/gmsh/") + name + ".obj";
+  if (read_obj(path.c_str(), m, d) != Status::ok) {
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return false;
   }
@@ -52,20 +53,10 @@ inline bool weave_sphere_coarse(Stc& s) {
   return true;
 }
 
-// gmsh cube_coarse (144 quads) woven by the weave's first closing, as for the sphere (`stc weave`
-// keeps it: none of its tested closings resolves); false, with a message, without the surfaces.
-inline bool weave_cube_coarse(Stc& s) {
-  Mesh m;
-  Diag d;
-  if (read_obj(STC_SHARED_DIR "/surfaces/gmsh/cube_coarse.obj", m, d) != Status::ok) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
-    return false;
-  }
-  WeaveOptions plain;
-  WeaveReport wr;
-  REQUIRE_OK(weave(m, plain, s, wr, d));
-  return true;
-}
+// sphere_coarse and cube_coarse (144 quads) as `stc weave` keeps them: none of their tested
+// closings resolves, so the first is kept.
+inline bool weave_sphere_coarse(Stc& s) { return weave_gmsh("sphere_coarse", s); }
+inline bool weave_cube_coarse(Stc& s) { return weave_gmsh("cube_coarse", s); }
 
 // What face of which wedge of ws a link reaches: "hex N side a".."side d", "hex N base", "hex N
 // z"; "hex N" for a hex that is no wedge of ws; "quad" or "open". (Hex numbers 1-based.)
