@@ -1,5 +1,5 @@
 // Shared pieces of the wedge tests (tests/test_wedge_*.cpp): REQUIRE_OK, the 4x4x4 box STC and
-// its hex and node numbering, the woven gmsh sphere_coarse, the per-step validation, and the checks of a resolved state.
+// its hex and node numbering, the woven gmsh sphere_coarse and cube_coarse, the per-step validation, and the checks of a resolved state.
 // Header-only: only tests/test_*.cpp are compiled. Tests may use the standard library.
 #pragma once
 #include <doctest/doctest.h>
@@ -37,12 +37,13 @@ inline void build_box(Stc& s) {
   REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
 }
 
-// gmsh sphere_coarse woven by the weave's first closing (`stc weave` keeps it: none of its tested
-// closings resolves); false, with a message, when the shared surfaces are absent.
-inline bool weave_sphere_coarse(Stc& s) {
+// A gmsh surface (name without .obj) woven by the weave's first closing; false, with a message,
+// when the shared surfaces are absent.
+inline bool weave_gmsh(const char* name, Stc& s) {
   Mesh m;
   Diag d;
-  if (read_obj(STC_SHARED_DIR "/surfaces/gmsh/sphere_coarse.obj", m, d) != Status::ok) {
+  const std::string path = std::string(STC_SHARED_DIR "/surfaces/gmsh/") + name + ".obj";
+  if (read_obj(path.c_str(), m, d) != Status::ok) {
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return false;
   }
@@ -50,6 +51,29 @@ inline bool weave_sphere_coarse(Stc& s) {
   WeaveReport wr;
   REQUIRE_OK(weave(m, plain, s, wr, d));
   return true;
+}
+
+// sphere_coarse and cube_coarse (144 quads) as `stc weave` keeps them: none of their tested
+// closings resolves, so the first is kept.
+inline bool weave_sphere_coarse(Stc& s) { return weave_gmsh("sphere_coarse", s); }
+inline bool weave_cube_coarse(Stc& s) { return weave_gmsh("cube_coarse", s); }
+
+// What face of which wedge of ws a link reaches: "hex N side a".."side d", "hex N base", "hex N
+// z"; "hex N" for a hex that is no wedge of ws; "quad" or "open". (Hex numbers 1-based.)
+inline std::string wedge_role(const Stc& s, const Vec<Wedge>& ws, Link l) {
+  if (l.is_open()) return "open";
+  if (l.is_quad()) return "quad";
+  const HexId h = hex_of(l.half_face());
+  const uint32_t f = local_face(l.half_face());
+  const std::string r = "hex " + std::to_string(h.idx() + 1);
+  for (const Wedge& w : ws) {
+    if (w.hex != h) continue;
+    if (f == w.base_face) return r + " base";
+    if (f == w.z_face) return r + " z";
+    for (int k = 0; k < 4; ++k)
+      if (f == w.sides[k]) return r + " side " + char('a' + k);
+  }
+  return r;
 }
 
 // The validator of one step, from the test itself: check_wedge_state while wedges are left,
