@@ -86,65 +86,90 @@ Shape shape_of(const std::vector<Quad>& b) {
 
 bool sphere(const Shape& sh) { return sh.closed && sh.euler == 2; }
 
-// Hex fillings of a closed boundary with one or two hexes on its own nodes: every hex with a
-// boundary face as its z- face (counterclockwise from outside the hex, as the boundary is from
-// outside the cavity) and four more of the nodes on top, in any order; a filling's faces, each
-// face met twice in opposite orientations dropped, are the boundary faces.
-int small_fillings(const std::vector<Quad>& b) {
-  std::multiset<Quad> target;
-  std::set<uint32_t> nodes;
-  for (const Quad& q : b) {
-    target.insert(canon(q));
-    nodes.insert(q.begin(), q.end());
-  }
-  std::set<std::vector<Quad>> hexes;  // each hex as its six faces (canonical, sorted)
-  for (const Quad& q : b) {
-    std::vector<uint32_t> rest;
-    for (uint32_t v : nodes)
-      if (std::find(q.begin(), q.end(), v) == q.end()) rest.push_back(v);
-    const size_t m = rest.size();
-    for (size_t i = 0; i < m; ++i)
-      for (size_t j = 0; j < m; ++j)
-        for (size_t k = 0; k < m; ++k)
-          for (size_t l = 0; l < m; ++l) {
-            if (i == j || i == k || i == l || j == k || j == l || k == l) continue;
-            Hex8 h;
-            const uint32_t n[8] = {q[0], q[3], q[2], q[1], rest[i], rest[j], rest[k], rest[l]};
-            for (int c = 0; c < 8; ++c) h.n[c] = NodeId(n[c] - 1);
-            std::vector<Quad> fs;
-            for (uint32_t f = 0; f < 6; ++f) fs.push_back(canon(hex_face(h, f)));
-            std::sort(fs.begin(), fs.end());
-            hexes.insert(fs);
-          }
-  }
-  // A face of a filling hex that is no boundary face is shared with the other hex, reversed: a
-  // hex pairs only with hexes whose other faces are its own reversed.
-  auto split = [&](const std::vector<Quad>& fs, std::multiset<Quad>& on, std::vector<Quad>& off) {
-    for (const Quad& f : fs)
-      if (target.count(f)) on.insert(f);
-      else off.push_back(f);
-    std::sort(off.begin(), off.end());
-  };
-  std::map<std::vector<Quad>, std::vector<std::multiset<Quad>>> by_off;
-  int found = 0;
-  for (const auto& fs : hexes) {
-    std::multiset<Quad> on;
-    std::vector<Quad> off;
-    split(fs, on, off);
-    if (off.empty() && on == target) ++found;
-    std::vector<Quad> rev;
-    for (const Quad& f : off) rev.push_back(reversed(f));
-    std::sort(rev.begin(), rev.end());
-    auto it = by_off.find(rev);
-    if (it != by_off.end())
-      for (const auto& other : it->second) {
-        std::multiset<Quad> both = on;
-        both.insert(other.begin(), other.end());
-        if (both == target) ++found;
+// The loops of a closed quad surface (the chords of its quads: a loop enters a quad across one
+// edge and leaves across the opposite one): the length of each, in quads passed.
+std::vector<int> loop_lengths(const std::vector<Quad>& b) {
+  auto edge_key = [](uint32_t a, uint32_t c) { return std::make_pair(std::min(a, c), std::max(a, c)); };
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<size_t, int>>> at;  // edge -> (quad, edge)
+  for (size_t i = 0; i < b.size(); ++i)
+    for (int k = 0; k < 4; ++k) at[edge_key(b[i][k], b[i][(k + 1) & 3])].push_back({i, k});
+  std::vector<uint8_t> used(2 * b.size(), 0);  // slot k & 1 of each quad
+  std::vector<int> out;
+  for (size_t i0 = 0; i0 < b.size(); ++i0)
+    for (int s0 = 0; s0 < 2; ++s0) {
+      if (used[2 * i0 + s0]) continue;
+      int len = 0;
+      size_t i = i0;
+      int k = s0;  // entering across edge k
+      while (!used[2 * i + (k & 1)]) {
+        used[2 * i + (k & 1)] = 1;
+        ++len;
+        const int leave = (k + 2) & 3;
+        const auto& e = at[edge_key(b[i][leave], b[i][(leave + 1) & 3])];
+        const auto& nx = e[0].first == i && e[0].second == leave ? e[1] : e[0];
+        i = nx.first;
+        k = nx.second;
       }
-    by_off[off].push_back(on);
+      out.push_back(len);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A hex filling of a closed boundary with at most `max_hexes` hexes on its own nodes and at most
+// `new_nodes` more: a depth-first advance of the front (the faces still to fill, each as the
+// face of a hex to come, counterclockwise from outside that hex): the hex on the front's
+// smallest face takes it as its z- face, with any four other nodes on top; each of its faces
+// fills a front face or becomes one (reversed); an oriented face twice on the front, or a face
+// whose reverse is already there, cannot be. True when the front empties.
+bool fill_front(std::vector<Quad>& front, const std::vector<uint32_t>& nodes, int hexes_left) {
+  if (front.empty()) return true;
+  if (hexes_left == 0 || front.size() > size_t(6 * hexes_left)) return false;
+  const Quad f = *std::min_element(front.begin(), front.end());
+  std::vector<uint32_t> rest;
+  for (uint32_t v : nodes)
+    if (std::find(f.begin(), f.end(), v) == f.end()) rest.push_back(v);
+  const size_t m = rest.size();
+  for (size_t i = 0; i < m; ++i)
+    for (size_t j = 0; j < m; ++j)
+      for (size_t k = 0; k < m; ++k)
+        for (size_t l = 0; l < m; ++l) {
+          if (i == j || i == k || i == l || j == k || j == l || k == l) continue;
+          Hex8 h;
+          const uint32_t n[8] = {f[0], f[3], f[2], f[1], rest[i], rest[j], rest[k], rest[l]};
+          for (int c = 0; c < 8; ++c) h.n[c] = NodeId(n[c] - 1);
+          std::vector<Quad> next = front;
+          bool ok = true;
+          for (uint32_t g = 0; g < 6 && ok; ++g) {
+            const Quad q = canon(hex_face(h, g));
+            auto it = std::find(next.begin(), next.end(), q);
+            if (it != next.end()) {
+              next.erase(it);
+              continue;
+            }
+            const Quad r = reversed(q);
+            ok = std::find(next.begin(), next.end(), r) == next.end();
+            next.push_back(r);
+          }
+          if (!ok) continue;
+          std::vector<Quad> sorted = next;
+          std::sort(sorted.begin(), sorted.end());
+          if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) continue;
+          if (fill_front(next, nodes, hexes_left - 1)) return true;
+        }
+  return false;
+}
+
+bool has_filling(const std::vector<Quad>& b, int max_hexes, int new_nodes) {
+  std::vector<Quad> front;
+  std::set<uint32_t> ns;
+  for (const Quad& q : b) {
+    front.push_back(canon(q));
+    ns.insert(q.begin(), q.end());
   }
-  return found;
+  std::vector<uint32_t> nodes(ns.begin(), ns.end());
+  for (int k = 0; k < new_nodes; ++k) nodes.push_back(0xffffff00u + uint32_t(k));
+  return fill_front(front, nodes, max_hexes);
 }
 
 }  // namespace
@@ -236,7 +261,7 @@ TEST_CASE("sphere flip: at doublet 976, 938 and 939 have the same three edges, a
   }
 }
 
-TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes keeps a valence-2 node, and the small ones have no filling of one or two hexes") {
+TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes keeps a valence-2 node, and the small ones have no filling of up to three hexes with one new node") {
   Stc s;
   if (!weave_sphere_coarse(s)) return;
   std::set<uint32_t> ball;
@@ -254,6 +279,9 @@ TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes ke
     CHECK(sh.nodes == 10);
     CHECK(sh.valence2 == std::vector<uint32_t>{439, 976});
   }
+  // The ball's four faces carry one loop, through both slots of every face: the sheet filling it
+  // is bounded by one curve crossing itself at all four faces.
+  CHECK(loop_lengths(cavity_boundary(s, ball)) == std::vector<int>{8});
   // Absorbing 939, the hex on both sides of the ball, moves the doublets to 975 and 980.
   {
     std::set<uint32_t> c = ball;
@@ -272,8 +300,9 @@ TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes ke
     const uint32_t nb = hex_of(l.half_face()).idx() + 1;
     REQUIRE(!is_wedge(s, 1));
     REQUIRE(!is_wedge(s, nb));
-    CHECK(small_fillings(cavity_boundary(s, {1})) == 1);
-    CHECK(small_fillings(cavity_boundary(s, {1, nb})) >= 1);
+    CHECK(loop_lengths(cavity_boundary(s, {1})) == std::vector<int>{4, 4, 4});
+    CHECK(has_filling(cavity_boundary(s, {1}), 1, 0));
+    CHECK(has_filling(cavity_boundary(s, {1, nb}), 2, 0));
   }
   // Every connected cavity: the ball and up to five non-wedge hexes, grown across faces.
   const int kMaxAdded = 5;
@@ -291,7 +320,7 @@ TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes ke
         clean += sh.valence2.empty();
         if (sh.nodes <= 10) {
           ++small;
-          filled += small_fillings(b);
+          filled += has_filling(b, 3, 1);
         }
       }
       if (added == kMaxAdded) continue;
@@ -310,7 +339,7 @@ TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes ke
   }
   MESSAGE("cavities " << cavities << ": " << spheres << " bounded by a sphere, " << clean
                       << " of them without a valence-2 node; " << small
-                      << " with at most ten nodes, " << filled << " fillings of one or two hexes");
+                      << " with at most ten nodes, " << filled << " of those with a filling of up to three hexes and one new node");
   CHECK(cavities == 1204);
   CHECK(spheres > 0);
   CHECK(clean == 0);
