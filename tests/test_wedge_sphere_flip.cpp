@@ -89,8 +89,11 @@ bool sphere(const Shape& sh) { return sh.closed && sh.euler == 2; }
 // The loops of a closed quad surface (the chords of its quads: a loop enters a quad across one
 // edge and leaves across the opposite one): the length of each, in quads passed.
 std::vector<int> loop_lengths(const std::vector<Quad>& b) {
-  auto edge_key = [](uint32_t a, uint32_t c) { return std::make_pair(std::min(a, c), std::max(a, c)); };
-  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<size_t, int>>> at;  // edge -> (quad, edge)
+  auto edge_key = [](uint32_t a, uint32_t c) {
+    return std::make_pair(std::min(a, c), std::max(a, c));
+  };
+  // Each edge's two (quad, edge index) places.
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<size_t, int>>> at;
   for (size_t i = 0; i < b.size(); ++i)
     for (int k = 0; k < 4; ++k) at[edge_key(b[i][k], b[i][(k + 1) & 3])].push_back({i, k});
   std::vector<uint8_t> used(2 * b.size(), 0);  // slot k & 1 of each quad
@@ -200,6 +203,9 @@ TEST_CASE("sphere flip: the only drive into the ball's outside hexes is wedge 94
   CHECK(hex_of(only.f2).idx() + 1 == 939);
   CHECK(only.new_apex.idx() + 1 == 972);
   CHECK(only.doublet);
+  REQUIRE(s.dual_valid);
+  Degree2Count before;
+  REQUIRE_OK(count_degree2(s, before, d));
   StepValidator v;
   WedgeOptions o;
   o.on_step = &StepValidator::on_step;
@@ -207,8 +213,10 @@ TEST_CASE("sphere flip: the only drive into the ball's outside hexes is wedge 94
   WedgeStep st;
   REQUIRE_OK(drive_wedge(s, ws[0], only, o, st, d));
   CHECK(v.errors.empty());
+  CHECK(v.steps == 1);
   CHECK(st.wedges == 4);
-  CHECK(st.degree2 > 0);
+  MESSAGE("degree-2 2-cells: " << before.two_cells << " before the drive, " << st.degree2 << " after");
+  CHECK(st.degree2 > before.two_cells);
   // The knot search from there finds no path either, and leaves the state as it was.
   StcSnapshot driven;
   REQUIRE_OK(driven.save(s, d));
@@ -236,7 +244,8 @@ TEST_CASE("sphere flip: at doublet 976, 938 and 939 have the same three edges, a
     for (int c = 0; c < 8; ++c) {
       if (s.hex_nodes[h].n[c].idx() + 1 != 976) continue;
       std::vector<uint32_t> nb;
-      for (int k = 0; k < 3; ++k) nb.push_back(s.hex_nodes[h].n[hex::kCornerNeighbours[c][k]].idx() + 1);
+      for (int k = 0; k < 3; ++k)
+        nb.push_back(s.hex_nodes[h].n[hex::kCornerNeighbours[c][k]].idx() + 1);
       std::sort(nb.begin(), nb.end());
       corners[nb].push_back(h.idx() + 1);
     }
@@ -261,6 +270,16 @@ TEST_CASE("sphere flip: at doublet 976, 938 and 939 have the same three edges, a
   }
 }
 
+// Wider bounds, measured once (the enumeration in a script, the search with has_filling; minutes
+// each, so not run here): cavities of the ball and up to eight outside hexes, 855,449 of them, 125
+// bounded by a sphere, each with one to three valence-2 nodes; the ball has no filling of up to
+// eight hexes with two new nodes nor of up to five with three; ball and 939 none of up to five
+// hexes on its nodes, four with one new node, three with two; ball and 937-939 none of three with
+// two. A filling exists in principle (the ball's boundary has an even number of quads: Mitchell
+// 1996, Eppstein 1999), but not among these small ones, and every filling keeps the doublets' face
+// digons (the faces are the outside hexes'). Also measured: the 38 valid pillows among the 127
+// subsets of 937-943 and seven sets with 933-936 added (936 and 938, 936-939, ..., 936-943), each
+// followed by the knot search (resolve_wedges, default bounds): none resolves.
 TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes keeps a valence-2 node, and the small ones have no filling of up to three hexes with one new node") {
   Stc s;
   if (!weave_sphere_coarse(s)) return;
@@ -339,7 +358,8 @@ TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes ke
   }
   MESSAGE("cavities " << cavities << ": " << spheres << " bounded by a sphere, " << clean
                       << " of them without a valence-2 node; " << small
-                      << " with at most ten nodes, " << filled << " of those with a filling of up to three hexes and one new node");
+                      << " with at most ten nodes, " << filled
+                      << " of those with a filling of up to three hexes and one new node");
   CHECK(cavities == 1204);
   CHECK(spheres > 0);
   CHECK(clean == 0);
