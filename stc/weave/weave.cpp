@@ -264,7 +264,19 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
     if (val == 3 && n == 0 && (convex == 3 || !io)) {
       consider(f, OpKind::cross, dd, io, m, best);
       // A quad at v whose corners all have valence 3: the hex closes five of its faces.
-      for (int k = 0; k < 3; ++k) consider(f, OpKind::close5, darts[k], io, m, best);
+      // Without irregular edges each side of the quad must be one hex short of its target
+      // (check_exact's first test of a close5): a side whose remaining() is neither 1 nor 4
+      // (4: no record, which passes) fails it, known here without the call (box 20^3: 116k
+      // close5 checks, 242 exact). The quad's two sides at v are edges of the walk, one short
+      // here (convex == 3): only the two far sides are read.
+      for (int k = 0; k < 3; ++k) {
+        if (io && m.w_irr > 0) {
+          const uint32_t dk = darts[k], q4 = dk & ~3u;
+          const int r1 = f.remaining(q4 | ((dk + 1) & 3)), r2 = f.remaining(q4 | ((dk + 2) & 3));
+          if ((r1 != 1 && r1 != 4) || (r2 != 1 && r2 != 4)) continue;
+        }
+        consider(f, OpKind::close5, darts[k], io, m, best);
+      }
     }
     if (r == 1 || !io) {
       consider(f, OpKind::blind, dd, io, m, best);
