@@ -158,11 +158,19 @@ struct Candidate {
 // What evaluate() may propose: only ideal operations (the bucket queue), operations that
 // grow the front (refused once the front has grown too much: a spiral of blind chords or pillows
 // that never closes), and wedge joins.
+// Candidates evaluate() rules out without checking them, checked anyway
+// (WeaveOptions::check_shortcuts): how many, and the first that passed its check.
+struct ShortcutCheck {
+  size_t checks = 0, passed = 0;
+  Op first;
+};
+
 struct EvalMode {
   bool ideal_only = true;
   bool allow_growth = true;
   bool allow_wedges = false;
   int w_irr = 4;  // see score_of
+  ShortcutCheck* check = nullptr;  // null: the shortcuts are trusted
 };
 
 // The ways a volume is tried, in order, each within a bound on operations: the plain greedy
@@ -273,7 +281,15 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
         if (io && m.w_irr > 0) {
           const uint32_t dk = darts[k], q4 = dk & ~3u;
           const int r1 = f.remaining(q4 | ((dk + 1) & 3)), r2 = f.remaining(q4 | ((dk + 2) & 3));
-          if ((r1 != 1 && r1 != 4) || (r2 != 1 && r2 != 4)) continue;
+          if ((r1 != 1 && r1 != 4) || (r2 != 1 && r2 != 4)) {
+            if (m.check) {
+              Candidate c;
+              consider(f, OpKind::close5, darts[k], io, m, c);
+              ++m.check->checks;
+              if (c.op.kind != OpKind::none && m.check->passed++ == 0) m.check->first = c.op;
+            }
+            continue;
+          }
         }
         consider(f, OpKind::close5, darts[k], io, m, best);
       }
@@ -720,6 +736,7 @@ class Weaver {
   Status keep_volume(uint32_t c, uint32_t first_new);
   Status step(Op op);
   Status refresh_touched();
+  Status shortcut_failure() const;  // weave_failed naming a candidate ruled out wrongly
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
@@ -780,6 +797,7 @@ class Weaver {
   double estimate_ = 1;    // estimated hexes of all volumes, for the progress fraction
   uint64_t next_progress_ = 0;
   EvalMode queue_mode_;  // ideal operations only; growth refused once the front grew too much
+  ShortcutCheck shortcut_check_;  // WeaveOptions::check_shortcuts
   Vec<double> est_;      // estimated hexes of each volume
   // evaluate() depends only on front_ and queue_mode_: epoch_ changes with either, and a node
   // whose queued entry was evaluated in the current epoch (evald_) is not evaluated again when
@@ -834,7 +852,16 @@ Status Weaver::progress(bool force) {
   return Status::ok;
 }
 
+Status Weaver::shortcut_failure() const {
+  const Op o = shortcut_check_.first;
+  return d_.fail(Status::weave_failed,
+                 "evaluate ruled out %s at front dart %u without its check, which it passes (%zu "
+                 "of %zu ruled out pass)",
+                 op_name(o.kind), o.dart, shortcut_check_.passed, shortcut_check_.checks);
+}
+
 Status Weaver::step(Op op) {
+  if (shortcut_check_.passed) return shortcut_failure();
   if (++steps_ > max_steps_)
     return d_.fail(Status::weave_failed,
                    "weave stopped after %llu operations (the step bound) with %zu front quads "
@@ -896,7 +923,7 @@ Status Weaver::refresh_touched() {
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
-  return Status::ok;
+  return shortcut_check_.passed ? shortcut_failure() : Status::ok;
 }
 
 // The signed volume of hex h at the front's node positions: the triple product of its mean edge
@@ -1588,6 +1615,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   front_.set_interior_slack(tu.slack);
   queue_mode_ = EvalMode{};
   queue_mode_.w_irr = tu.w_irr;
+  if (opt_.check_shortcuts) queue_mode_.check = &shortcut_check_;
   STC_TRY(front_.init(m_, info_.adj.data(), info_.comp_quads.data() + comp.first, comp.count,
                       first_new, static_cast<uint32_t>(out_.hex_nodes.size()), BlockId(c), d_));
   if (!queue_.reset(front_.num_nodes())) return d_.fail(Status::out_of_memory, "out of memory");
@@ -1882,6 +1910,7 @@ Status Weaver::run() {
   for (uint32_t c = 0; c < info_.comps.size(); ++c) STC_TRY(weave_volume(c));
   rep_.volumes = info_.comps.size();
   rep_.steps = steps_;
+  rep_.shortcut_checks = shortcut_check_.checks;
   return finish();
 }
 

@@ -68,6 +68,10 @@ struct WeaveOptions {
   uint32_t resolve_ways_max_quads = 96;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
+  // Check every candidate operation the weave's evaluation rules out without its check
+  // (weave.cpp, evaluate) by doing the check: one that passes fails the weave (weave_failed).
+  // For tests: the shortcuts must not change which operation is chosen.
+  bool check_shortcuts = false;
   // Run check_stc on the result before returning.
   bool check_result = true;
 };
@@ -94,6 +98,7 @@ struct WeaveReport {
   size_t closing_kinds[4] = {};
   // Volumes closed by the fill way, the way tried after the others failed (weave.cpp, kFillWay).
   size_t fill_volumes = 0;
+  size_t shortcut_checks = 0;  // candidates ruled out and checked anyway (check_shortcuts)
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };
