@@ -903,7 +903,9 @@ Status Weaver::refresh_touched() {
     if (d0 == kNoDart) continue;
     uint32_t dd = d0;
     for (uint32_t n = 0; n < 64; ++n) {
-      if (!scratch_.push_back(front_.dart_node(front_.twin(dd))))
+      // The other end of dd's edge, from dd's own quad (the twin runs the reverse way,
+      // Front::validate): not the twin's quad, a load more.
+      if (!scratch_.push_back(front_.dart_node((dd & ~3u) | ((dd + 1) & 3))))
         return d_.fail(Status::out_of_memory, "out of memory");
       dd = front_.rotate(dd);
       if (dd == d0) break;
