@@ -833,10 +833,7 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
                   "collapse_face: the interior face %u of hex %u joins surface nodes %u and %u "
                   "diagonally: merging them would pinch the surface",
                   f + 1, h.idx() + 1, p.idx() + 1, r.idx() + 1);
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = q.valid() ? WedgeOp::collapse_surface_face : WedgeOp::collapse_interior_face;
+  begin_step(step, q.valid() ? WedgeOp::collapse_surface_face : WedgeOp::collapse_interior_face);
   step.hex = h;
   step.node_a = p;
   step.node_b = r;
@@ -1178,10 +1175,7 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
       return d.fail(Status::invalid_argument, "%s: a merge joins two surface nodes diagonally (the "
                     "surface would be pinched)", P.pre);
   }
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::collapse_wedge;
+  begin_step(step, WedgeOp::collapse_wedge);
   step.hex = wh;
   step.node_a = y0;
   step.node_b = y2;
@@ -1349,10 +1343,7 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
                     "diagonally: merging them would pinch the surface",
                     wh.idx() + 1, u.idx() + 1, v.idx() + 1);
   }
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::collapse_wedge;
+  begin_step(step, WedgeOp::collapse_wedge);
   step.hex = wh;
   step.node_a = y0;
   step.node_b = y2;
@@ -1504,10 +1495,7 @@ Status collapse_wedge_pair(Stc& s, const Wedge& w1, const Wedge& w2, const Wedge
                     "diagonally: merging them would pinch the surface",
                     w[i].hex.idx() + 1, y0[i].idx() + 1, y2[i].idx() + 1);
   }
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::collapse_wedge;
+  begin_step(step, WedgeOp::collapse_wedge);
   step.hex = w[0].hex;
   step.node_a = y0[0];
   step.node_b = y2[0];
@@ -1781,10 +1769,7 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
         return d.fail(Status::unsupported,
                       "collapse_wedge_knot: two base chords go on into hex %u: not handled",
                       hex_of(ly[i].half_face()).idx() + 1);
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::collapse_wedge;
+  begin_step(step, WedgeOp::collapse_wedge);
   step.hex = w[0].hex;
   step.node_a = y0[0];
   step.node_b = y2[0];

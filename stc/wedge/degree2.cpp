@@ -136,10 +136,7 @@ Status pillow_hexes(Stc& s, const HexId* set, size_t n, const WedgeOptions& o, W
     in[h.idx()] = 1;
   }
   if (n == 0) return d.fail(Status::invalid_argument, "pillow: no hexes");
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::pillow;
+  begin_step(step, WedgeOp::pillow);
   step.hex = set[0];
   step.resolved = true;
   StcSnapshot snap(s.alloc());

@@ -572,10 +572,7 @@ Status open_edges(Stc& s, NodeId n1, NodeId n2, NodeId n3, const DrivePolicy& p,
   HalfFaceId f1k, f1m, f2k, f2m;
   sides_of(s, ax, c.f1, keep, &f1k, &f1m);
   sides_of(s, ax, c.f2, keep, &f2k, &f2m);
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::open_edges;
+  begin_step(step, WedgeOp::open_edges);
   step.direction = c.direction;
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
@@ -639,10 +636,7 @@ Status drive_wedge(Stc& s, const Wedge& w0, const DriveCandidate& c0, const Wedg
   sides_of(s, ax, c.f2, keep, &f2k, &f2m);
   Vec<uint8_t> surf(s.alloc());
   STC_TRY(surface_node_mask(s, surf, d));
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::drive;
+  begin_step(step, WedgeOp::drive);
   step.direction = c.direction;
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
@@ -681,10 +675,7 @@ Status open_face(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep& step
     return d.fail(Status::invalid_argument,
                   "open_face: the apex %u of the wedge at hex %u is not pinched on the surface",
                   w.apex.idx() + 1, w.hex.idx() + 1);
-  const uint32_t index = step.index;
-  step = WedgeStep{};
-  step.index = index;
-  step.op = WedgeOp::open_face;
+  begin_step(step, WedgeOp::open_face);
   step.direction = DriveDirection::open;
   step.resolved = true;
   StcSnapshot snap(s.alloc());

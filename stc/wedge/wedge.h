@@ -177,6 +177,14 @@ struct WedgeStep {
   uint32_t degree2 = 0;          // degree-2 2-cells (count_degree2().two_cells)
 };
 
+// Starts the record of an operation's step: every field reset but the caller's step number.
+inline void begin_step(WedgeStep& step, WedgeOp op) {
+  const uint32_t index = step.index;
+  step = WedgeStep{};
+  step.index = index;
+  step.op = op;
+}
+
 typedef void (*WedgeStepFn)(void* user, const Stc& s, const WedgeStep& step);
 
 struct WedgeOptions {
