@@ -29,6 +29,16 @@ inline uint32_t qd(uint32_t q, uint32_t i) { return 4 * q + (i & 3); }
 // Corner pairs of the 12 hex edges.
 constexpr int ec(int e, int s) { return hex::kEdgeCorners[e][s]; }
 
+// Signed volume of a hex at corner positions p: the triple product of its mean edge vector along
+// each local axis (positive for a hex oriented as the hex table's).
+double signed_volume(const Vec3* p) {
+  Vec3 ax[3] = {};
+  for (int e = 0; e < 12; ++e) ax[e / 4] = add(ax[e / 4], mul(sub(p[ec(e, 1)], p[ec(e, 0)]), 0.25));
+  const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
+  return x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
+         x.z * (y.x * z.y - y.y * z.x);
+}
+
 }  // namespace
 
 const char* op_name(OpKind k) {
@@ -68,7 +78,7 @@ const char* refusal_name(Refusal r) {
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), wedges_(a), hex_corners_(a), hex_ref_next_(a) {}
+      touched_(a), relax_nodes_(a), wedges_(a), hex_corners_(a), hex_ref_next_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
@@ -87,6 +97,7 @@ Status Front::copy_from(const Front& o, Diag& d) {
   stats_ = o.stats_;
   min_interior_degree_ = o.min_interior_degree_;
   interior_slack_ = o.interior_slack_;
+  geometry_checks_ = o.geometry_checks_;
   return Status::ok;
 }
 
@@ -98,6 +109,7 @@ void Front::release() {
   edges_.reset();
   free_edges_.reset();
   touched_.reset();
+  relax_nodes_.reset();
   wedges_.reset();
   hex_corners_.reset();
   hex_ref_next_.reset();
@@ -133,6 +145,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   hex_corners_.clear();
   hex_ref_next_.clear();
   stats_ = FrontStats{};
+  geometry_checks_ = false;
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
   for (uint32_t v = 0; v < first_new_node; ++v) {
@@ -659,7 +672,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp, int mode) const {
     fx.refusal = Refusal::shape;  // not exact (only asked by check_exact, which says false)
     return fx;
   }
-  if (fx.refusal != Refusal::ok || mode != kPlanCommit) return fx;
+  if (fx.refusal != Refusal::ok || (mode != kPlanCommit && !geometry_checks_)) return fx;
   // Provisional positions of new corners: parallelepiped completion from the corners known.
   for (int c = 0; c < 8; ++c)
     if (!hp.fresh[c]) hp.pos[c] = xyz_[hp.c[c]];
@@ -680,6 +693,7 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp, int mode) const {
     l *= 0.25;
     for (int k = 0; k < 4; ++k) hp.pos[4 + k] = sub(P(k), mul(n, l));
   }
+  if (geometry_checks_) fx.flat = signed_volume(hp.pos) <= 0;
   return fx;
 }
 
@@ -1438,6 +1452,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
   }
   for (int c = 0; c < 8; ++c)
     if (!touched_.push_back(hp.c[c])) return d.fail(Status::out_of_memory, "out of memory");
+  if (geometry_checks_ && hex_volume(h) <= 0) stats_.flat_hexes++;
   stats_.hexes++;
   stats_.by_kind[int(kind)]++;
   if (kind == OpKind::blind) stats_.blind_chords++;
@@ -1635,6 +1650,106 @@ Status Front::apply(Op op, Stc* out, Diag& d) {
     return d.fail(Status::weave_failed, "internal: %s at dart %u refused (%s)", op_name(op.kind),
                   op.dart, refusal_name(fx.refusal));
   return commit_hex(hp, op.kind, out, d);
+}
+
+// ---- positions ---------------------------------------------------------------------------------
+
+double Front::hex_volume(uint32_t h) const {
+  const Hex8& hx = hex_corners_[h - first_hex_];
+  Vec3 p[8];
+  for (int k = 0; k < 8; ++k) p[k] = xyz_[find(hx.n[k])];
+  return signed_volume(p);
+}
+
+Status Front::move_node(NodeId v, const Vec3& p, Diag& d) {
+  if (v.idx() >= nodes_.size() || (nodes_[v].flags & kNodeSurface) || find(v) != v)
+    return d.fail(Status::weave_failed, "internal: node %u may not move (a surface or merged node)",
+                  v.idx() + 1);
+  xyz_[v] = p;
+  if (!touched_.push_back(v)) return d.fail(Status::out_of_memory, "out of memory");
+  const uint32_t d0 = nodes_[v].dart;
+  if (d0 == kNoDart) return Status::ok;
+  // The corners of its quads: a join anchored at a quad's far corner measures v's distance.
+  uint32_t dd = d0, n = 0;
+  do {
+    const FrontQuad& q = quads_[FrontQuadId(dd >> 2)];
+    if (!touched_.push_back(q.n[(dd + 2) & 3])) return d.fail(Status::out_of_memory, "out of memory");
+    dd = rotate(dd);
+  } while (dd != d0 && ++n < kFanBound);
+  return Status::ok;
+}
+
+Status Front::relax(int passes, Diag& d) {
+  relax_nodes_.clear();
+  for (uint32_t q = 0; q < quads_.size(); ++q) {
+    const FrontQuad& f = quads_[FrontQuadId(q)];
+    if (!f.alive) continue;
+    for (uint32_t i = 0; i < 4; ++i) {
+      const NodeId v = f.n[i];
+      if (nodes_[v].dart != qd(q, i) || (nodes_[v].flags & kNodeSurface)) continue;
+      if (!relax_nodes_.push_back(v)) return d.fail(Status::out_of_memory, "out of memory");
+    }
+  }
+  // Hexes at v without positive volume, with v at its current position.
+  const auto flat_at = [&](NodeId v) {
+    int n = 0;
+    for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 16); ++g, r = hex_ref_next_[r])
+      n += hex_volume(ref_hex(r)) <= 0;
+    return n;
+  };
+  constexpr int kMaxNear = 32;
+  for (int pass = 0; pass < passes; ++pass) {
+    for (NodeId v : relax_nodes_) {
+      if (nodes_[v].dart == kNoDart || find(v) != v) continue;
+      const Vec3 p = xyz_[v];
+      // Front neighbours: their mean, the mean front edge length.
+      NodeId nb[kMaxNear];
+      int nn = 0;
+      Vec3 lap{0, 0, 0};
+      double ell = 0;
+      const uint32_t d0 = nodes_[v].dart;
+      uint32_t dd = d0, guard = 0;
+      do {
+        const NodeId w = find(dart_node(twin(dd)));
+        if (nn < kMaxNear) nb[nn++] = w;
+        lap = add(lap, xyz_[w]);
+        ell += len(sub(xyz_[w], p));
+        dd = rotate(dd);
+      } while (dd != d0 && ++guard < kFanBound);
+      if (nn == 0) continue;
+      lap = mul(lap, 1.0 / nn);
+      ell /= nn;
+      // The nodes behind v: its hex edge neighbours that are not front neighbours.
+      Vec3 target{0, 0, 0};
+      int nb_behind = 0;
+      NodeId behind[kMaxNear];
+      for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 16); ++g, r = hex_ref_next_[r]) {
+        const Hex8& hx = hex_corners_[r / 8];
+        for (int k = 0; k < 3; ++k) {
+          const NodeId u = find(hx.n[hex::kCornerNeighbours[r % 8][k]]);
+          bool seen = u == v;
+          for (int a = 0; a < nn && !seen; ++a) seen = nb[a] == u;
+          for (int a = 0; a < nb_behind && !seen; ++a) seen = behind[a] == u;
+          if (seen || nb_behind == kMaxNear) continue;
+          behind[nb_behind++] = u;
+          const Vec3 dir = sub(lap, xyz_[u]);
+          const double l = len(dir);
+          target = add(target, l > 0 ? add(xyz_[u], mul(dir, ell / l)) : lap);
+        }
+      }
+      target = nb_behind ? mul(target, 1.0 / nb_behind) : lap;
+      const Vec3 np = add(p, mul(sub(target, p), 0.5));
+      if (np.x == p.x && np.y == p.y && np.z == p.z) continue;
+      const int before = flat_at(v);
+      xyz_[v] = np;
+      const int after = flat_at(v);
+      xyz_[v] = p;
+      if (after > before) continue;
+      STC_TRY(move_node(v, np, d));
+      stats_.relaxed++;
+    }
+  }
+  return Status::ok;
 }
 
 Status Front::layer(Stc* out, Diag& d) {

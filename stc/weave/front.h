@@ -113,6 +113,8 @@ struct OpEffect {
   int16_t front_change = 0;    // front quads after minus before
   uint8_t merges = 0;          // node pairs merged
   double geometry = 0;         // for glues: largest distance of merged nodes / edge length
+  uint8_t flat = 0;            // with geometry checks on: the hex placed would have no positive
+                               // volume at the front's positions (Front::set_geometry_checks)
 };
 
 // A recorded wedge (paper Section 4), for the resolution pass: the whisker z was glued to
@@ -130,6 +132,10 @@ struct FrontStats {
   uint32_t hexes = 0, seams = 0, merges = 0, wedges = 0, blind_chords = 0;
   uint32_t by_kind[kOpKinds] = {};
   uint32_t steps = 0;
+  // Hexes placed with no positive volume at their corners' positions when made, while the
+  // geometry checks are on (set_geometry_checks).
+  uint32_t flat_hexes = 0;
+  uint32_t relaxed = 0;  // node moves made by relax()
 };
 
 // Scratch memory of Front::canonical_hash.
@@ -243,6 +249,23 @@ class Front {
   const IdVec<NodeId, Vec3>& positions() const { return xyz_; }
   const IdVec<NodeId, FrontNode>& nodes() const { return nodes_; }
 
+  // Signed volume of this front's hex h (first_hex() <= h < next_hex()) at the current positions
+  // of its corners (merges resolved): the triple product of its mean edge vector along each
+  // local axis, positive for a hex oriented as the hex table's.
+  double hex_volume(uint32_t h) const;
+  // The one way a node's position changes after it is made: v, an interior node (never an input
+  // surface node: refused as an internal error), goes to p and is appended to touched(), with
+  // the corners of its front quads (positions are inputs of the evaluation of operations: a
+  // join's merge distances).
+  Status move_node(NodeId v, const Vec3& p, Diag& d);
+  // Relaxes the positions of the front's interior nodes (issue 4): `passes` Gauss-Seidel sweeps
+  // over the live front nodes in quad order, each node moved half way to where the nodes behind
+  // it put it (paving's front smoothing: from each node joined to it by a hex edge off the
+  // front, one mean front edge length towards the mean of its front neighbours). A move that
+  // would leave more of the node's hexes without positive volume than before is not made.
+  // Input surface nodes never move. Deterministic; every move goes through move_node.
+  Status relax(int passes, Diag& d);
+
   // Pillows the whole front (a sheet parallel to it): one hex on every front quad, whose inner
   // face becomes the new front quad; the layer's side faces are linked to each other. Every
   // front node gets an interior copy, so afterwards no front node is a surface node and every
@@ -253,6 +276,12 @@ class Front {
   // 2-cells allowed, to be repaired afterwards by pillowing one of their two hexes).
   void set_min_interior_degree(int d) { min_interior_degree_ = d; }
   int min_interior_degree() const { return min_interior_degree_; }
+
+  // Whether plan_hex measures the hex a placement would make at the front's positions
+  // (OpEffect::flat; the weave turns it on, with the relaxation, once a flat hex was placed:
+  // the positions then say something). Off after init.
+  void set_geometry_checks(bool on) { geometry_checks_ = on; }
+  bool geometry_checks() const { return geometry_checks_; }
 
   // Hexes an interior front edge may get past its target before a placement counts as an
   // overshoot (within the slack it counts as irregular: the edge will end with degree 5).
@@ -392,6 +421,7 @@ class Front {
   IdVec<FrontEdgeId, FrontEdge> edges_;
   Vec<uint32_t> free_edges_;
   Vec<NodeId> touched_;
+  Vec<NodeId> relax_nodes_;  // relax(): the front nodes of a sweep (scratch)
   Vec<WedgeRecord> wedges_;
   Vec<Hex8> hex_corners_;  // corners of the hexes made by this front (hex first_hex_ + i)
   // Lists of the hexes at each front node (released when the node leaves the front), through
@@ -406,6 +436,7 @@ class Front {
   FrontStats stats_;
   int min_interior_degree_ = 3;
   int interior_slack_ = 0;
+  bool geometry_checks_ = false;
 };
 
 }  // namespace stc

@@ -73,6 +73,10 @@ int base_rank(OpKind k) {
   return kBuckets - 1;
 }
 
+// Price of a placement flat or inverted at the front's positions (OpEffect::flat, measured by
+// the fill way once it placed one): such a placement is never ideal.
+constexpr int kFlatPrice = 8;
+
 // Lower is better. An operation is ideal when every edge it finishes gets its target degree,
 // no edge is pushed past its target, and a join's merged nodes lie close together.
 // w_irr: the price of an interior edge finished with degree 3 or 5 (4 counts it as a degree
@@ -81,6 +85,7 @@ int score_of(OpKind k, const OpEffect& fx, int w_irr) {
   int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + 2 * fx.overshoot;
   if (k == OpKind::glue && fx.merges > 0 && fx.geometry > 1.5)
     s += 2 + static_cast<int>(fx.geometry > 8 ? 8 : fx.geometry);
+  s += kFlatPrice * fx.flat;
   return s < kBuckets - 1 ? s : kBuckets - 1;
 }
 
@@ -889,19 +894,7 @@ Status Weaver::refresh_touched() {
 
 // The signed volume of hex h at the front's node positions: the triple product of its mean edge
 // along each local axis (corner pairs from the hex table).
-double Weaver::hex_signed_volume(uint32_t h) const {
-  Vec3 p[8];
-  for (int k = 0; k < 8; ++k) p[k] = front_.xyz(front_.find(out_.hex_nodes[HexId(h)].n[k]));
-  Vec3 ax[3] = {};
-  for (int e = 0; e < 12; ++e) {
-    const Vec3 a = p[hex::kEdgeCorners[e][0]], b = p[hex::kEdgeCorners[e][1]];
-    Vec3& t = ax[e / 4];
-    t = Vec3{t.x + 0.25 * (b.x - a.x), t.y + 0.25 * (b.y - a.y), t.z + 0.25 * (b.z - a.z)};
-  }
-  const Vec3 &x = ax[0], &y = ax[1], &z = ax[2];
-  return x.x * (y.y * z.z - y.z * z.y) - x.y * (y.x * z.z - y.z * z.x) +
-         x.z * (y.x * z.y - y.y * z.x);
-}
+double Weaver::hex_signed_volume(uint32_t h) const { return front_.hex_volume(h); }
 
 // Sum of the signed volumes of the current front's hexes.
 double Weaver::hex_volume() const {
@@ -975,8 +968,8 @@ void Weaver::trace_geometry(uint32_t c) const {
                  a.y > comp.hi.y || a.z > comp.hi.z;
     }
   }
-  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu of %zu\n",
-          vol, comp.volume, flat, outside, corners);
+  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu of %zu; placed flat %u, relax moves %u\n",
+          vol, comp.volume, flat, outside, corners, front_.stats().flat_hexes, front_.stats().relaxed);
 }
 
 Status Weaver::stuck_failure(uint32_t c) {
@@ -1616,6 +1609,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   fill_way_ = tu.fill_search;
   uint32_t fill_searches = kFillSearches;
   const uint64_t way_steps0 = steps_;
+  bool flat_seen = false;  // the fill way placed a hex flat at the front's positions
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
@@ -1744,7 +1738,22 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       if (best.op.kind == OpKind::none) return stuck_failure(c);
       op = best.op;
     }
+    const uint32_t hex_before = front_.next_hex();
     STC_TRY(step(op));
+    // The fill way, once it placed a flat hex: placements are measured (flat ones are not
+    // ideal), and the front's positions relaxed if asked (Front::relax: its moves are in
+    // touched(), re-evaluated below).
+    if (tu.fill_search && !flat_seen)
+      for (uint32_t h = hex_before; h < front_.next_hex() && !flat_seen; ++h)
+        flat_seen = front_.hex_volume(h) <= 0;
+    if (flat_seen) {
+      if (opt_.flat_checks && !front_.geometry_checks()) {
+        front_.set_geometry_checks(true);
+        new_epoch();
+      }
+      if (opt_.relax_every && steps_ % opt_.relax_every == 0)
+        STC_TRY(front_.relax(opt_.relax_passes, d_));
+    }
     if (knobs().trace && steps_ % 1000 == 0)
     {
       fprintf(stderr, "step %llu: front %zu hexes %zu last %s:", (unsigned long long)steps_, front_.num_front_quads(), out_.hex_nodes.size(), op_name(op.kind));

@@ -66,6 +66,17 @@ struct WeaveOptions {
   // only on volumes of at most this many surface quads: on cube_coarse (144 quads) they made a
   // failing weave 15 times slower and found nothing.
   uint32_t resolve_ways_max_quads = 96;
+  // The fill way (weave.cpp, kFillWay), once it placed a hex flat or inverted at the front's
+  // positions, measures every placement and keeps flat ones out of the ideal queue
+  // (Front::set_geometry_checks): on bentrod_fine its front at the fill went from 2772 quads
+  // (above kFillMaxFront: no search) to 1004. The other ways, which close every other shared
+  // surface, never measure.
+  bool flat_checks = true;
+  // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
+  // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
+  // 4144 quads instead of reaching the fill (every 16 in all ways: 20x the CPU, no closing).
+  uint32_t relax_every = 0;
+  int relax_passes = 2;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Run check_stc on the result before returning.
