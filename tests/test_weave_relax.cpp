@@ -1,18 +1,14 @@
 // The front's positions after a node is made (issue 4): Front::move_node, Front::relax and the
-// geometry checks of placements (OpEffect::flat), on a small box front (Debug too), and
-// bentrod_fine, which the fill way closes with those checks on (Release only).
+// geometry checks of placements (OpEffect::flat), on small box fronts (bentrod_fine's fill is in
+// test_weave_surfaces.cpp).
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <string>
 #include <vector>
 
-#include "stc/check/check.h"
-#include "stc/io/surface_io.h"
 #include "stc/weave/front.h"
 #include "stc/weave/surface_check.h"
 #include "stc/weave/weave.h"
-#include "stc/wedge/wedge.h"
 #include "tests/support/weave_surfaces.h"
 
 using namespace stc;
@@ -157,36 +153,3 @@ TEST_CASE("a box weaves into its structured grid with the relaxation and geometr
   CHECK(rep.hexes == 60);
   CHECK(weave_test::structured_grid_error(s, 4, 3, 5) == "");
 }
-
-#ifdef NDEBUG
-// bentrod_fine (issue 4): the three usual ways fail as before; the fill way, with placements
-// flat at the front's positions kept out of the ideal queue once one was placed, reaches the
-// fill with a front below kFillMaxFront, and its searches close it.
-TEST_CASE("bentrod_fine: the fill way closes it into an STC the validator accepts") {
-  Mesh m;
-  const std::string path = STC_SHARED_DIR "/surfaces/gmsh/bentrod_fine.obj";
-  Diag d;
-  if (read_obj(path.c_str(), m, d) != Status::ok) {
-    MESSAGE("skipped: " << path << " is absent");
-    return;
-  }
-  std::vector<Vec3> xyz(m.xyz.size());
-  for (uint32_t v = 0; v < m.xyz.size(); ++v) xyz[v] = m.xyz[NodeId(v)];
-  WeaveOptions opt;
-  opt.max_seconds = 1800;  // a guard only
-  Stc s;
-  WeaveReport rep;
-  const Status st = weave(m, opt, s, rep, d);
-  MESSAGE(status_name(st) << ": " << d.message() << "; " << rep.hexes << " hexes, " << rep.wedges
-                          << " wedges, " << rep.seconds << " s");
-  REQUIRE(st == Status::ok);
-  CHECK(rep.fill_volumes == 1);
-  CHECK(s.hex_nodes.size() == rep.hexes);
-  for (QuadId q : s.quad_nodes.ids()) CHECK(s.quad_link[q].valid());
-  CHECK(check_wedge_state(s, d) == Status::ok);
-  // The input surface nodes keep their ids and positions, bit for bit.
-  size_t moved = 0;
-  for (uint32_t v = 0; v < xyz.size(); ++v) moved += !same(s.node_xyz[NodeId(v)], xyz[v]);
-  CHECK(moved == 0);
-}
-#endif

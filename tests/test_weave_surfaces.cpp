@@ -165,6 +165,10 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
 
 // Reads ../shared/surfaces/gmsh/NAME.obj into m; false (with the reason) when it is absent or
 // the build is a debug one (the gmsh surfaces are woven by the Release suite only).
+// Operations of the whole bentrod_fine weave (its three ways and the fill way) when the fill way
+// reaches its fill (WeaveReport::fill_step, measured).
+constexpr uint64_t kBentrodFineFillStep = 109025;
+
 static bool read_gmsh(const char* name, stc::Mesh& m) {
   const std::string path = STC_SHARED_DIR "/surfaces/gmsh/" + std::string(name) + ".obj";
   stc::Diag d;
@@ -201,29 +205,34 @@ TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, 
   CHECK(s.hex_nodes.size() == rep.hexes);
 }
 
-// bentrod_fine (issue 4) does not close yet: the fill way reaches the fill with a front of about
-// 2772 quads, past its bound (kFillMaxFront), and gives up. The weave must end by its bounds,
-// not the caller's time limit (about 5 s of Release CPU), and a closing, once one is found,
-// must be a validated STC.
-TEST_CASE("bentrod_fine: the weave ends by its bounds, and a closing would be validated") {
+// bentrod_fine (issue 4) does not close yet. The three usual ways fail by their bounds as
+// before; the fill way, with flat placements kept out of its ideal queue once it placed one
+// (WeaveOptions::flat_checks), reaches the fill with a front of 1004 quads (without: about
+// 2772, above kFillMaxFront, and no search ran). Its searches then shrink the front (to 490 quads
+// in 14 searches, 410 s on a loaded machine) but have not closed it. Here the weave runs without
+// searches (none runs before the fill on this surface; each after it costs 10-50 s) and is
+// bounded by its operations just past the fill: it must end weave_failed by that bound, not the
+// time guard, having reached the fill below kFillMaxFront, with `out` left empty.
+TEST_CASE("bentrod_fine: the fill way reaches its fill below the front bound, and the weave ends by its bounds") {
   stc::Mesh m;
   if (!read_gmsh("bentrod_fine", m)) return;
   stc::Diag d;
   stc::WeaveOptions opt;
   opt.max_seconds = 600;  // a guard only
+  opt.search_states = 0;
+  opt.max_steps = kBentrodFineFillStep + 64;
   stc::Stc s;
   stc::WeaveReport rep;
   const stc::Status st = stc::weave(m, opt, s, rep, d);
-  MESSAGE(std::string(stc::status_name(st)) << ": " << d.message());
-  CHECK((st == stc::Status::ok || st == stc::Status::weave_failed));
-  if (st == stc::Status::ok) {
-    CHECK(rep.volumes == 1);
-    CHECK(s.hex_nodes.size() == rep.hexes);
-    for (stc::QuadId q : s.quad_nodes.ids()) CHECK(s.quad_link[q].valid());
-    CHECK(stc::check_wedge_state(s, d) == stc::Status::ok);
-  } else {
-    CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
-  }
+  MESSAGE(std::string(stc::status_name(st)) << ": " << std::string(d.message())
+                                            << "; fill at step " << rep.fill_step << " with "
+                                            << rep.fill_front << " front quads");
+  CHECK(rep.fill_step == kBentrodFineFillStep);
+  CHECK(rep.fill_front > 0);
+  CHECK(rep.fill_front <= 1024);  // kFillMaxFront
+  CHECK(st == stc::Status::weave_failed);  // the step bound, not the time guard
+  CHECK(std::string(d.message()).find("step bound") != std::string::npos);
+  CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {

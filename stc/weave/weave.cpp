@@ -1658,6 +1658,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         hex_volume() >= kFillFraction * comp.volume) {
       fill_pending = false;
       filling = true;
+      rep_.fill_front = front_.num_front_quads();
+      rep_.fill_step = steps_;
       if (knobs().trace)
         fprintf(stderr, "volume %u filled at %zu hexes, front %zu: search\n", c + 1,
                 out_.hex_nodes.size() - hexes0, front_.num_front_quads());

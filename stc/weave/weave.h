@@ -105,6 +105,9 @@ struct WeaveReport {
   size_t closing_kinds[4] = {};
   // Volumes closed by the fill way, the way tried after the others failed (weave.cpp, kFillWay).
   size_t fill_volumes = 0;
+  // Front quads and operations so far (steps) when the fill way last reached its fill (its
+  // searches start there; kFillMaxFront bounds the front), 0 when it did not.
+  size_t fill_front = 0, fill_step = 0;
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };
