@@ -1610,6 +1610,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   uint32_t fill_searches = kFillSearches;
   const uint64_t way_steps0 = steps_;
   bool flat_seen = false;  // the fill way placed a hex flat at the front's positions
+  // Only on a volume whose front may still be above kFillMaxFront at the fill (the only one whose
+  // fill then runs no search): on bentrod_coarse (306 quads) the checks gave 18 wedges instead
+  // of 12 at 2.3x the CPU.
+  const bool measure_flat = tu.fill_search && comp.count > kFillMaxFront;
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
@@ -1745,7 +1749,7 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
     // The fill way, once it placed a flat hex: placements are measured (flat ones are not
     // ideal), and the front's positions relaxed if asked (Front::relax: its moves are in
     // touched(), re-evaluated below).
-    if (tu.fill_search && !flat_seen)
+    if (measure_flat && !flat_seen)
       for (uint32_t h = hex_before; h < front_.next_hex() && !flat_seen; ++h)
         flat_seen = front_.hex_volume(h) <= 0;
     if (flat_seen) {

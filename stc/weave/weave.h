@@ -66,11 +66,11 @@ struct WeaveOptions {
   // only on volumes of at most this many surface quads: on cube_coarse (144 quads) they made a
   // failing weave 15 times slower and found nothing.
   uint32_t resolve_ways_max_quads = 96;
-  // The fill way (weave.cpp, kFillWay), once it placed a hex flat or inverted at the front's
+  // The fill way (weave.cpp, kFillWay) on a volume of more surface quads than its front bound at
+  // the fill (kFillMaxFront, 1024), once it placed a hex flat or inverted at the front's
   // positions, measures every placement and keeps flat ones out of the ideal queue
   // (Front::set_geometry_checks): on bentrod_fine its front at the fill went from 2772 quads
-  // (above kFillMaxFront: no search) to 1004. The other ways, which close every other shared
-  // surface, never measure.
+  // (no search) to 1004. Every other shared surface is woven as without.
   bool flat_checks = true;
   // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
   // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
