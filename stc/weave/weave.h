@@ -66,6 +66,17 @@ struct WeaveOptions {
   // only on volumes of at most this many surface quads: on cube_coarse (144 quads) they made a
   // failing weave 15 times slower and found nothing.
   uint32_t resolve_ways_max_quads = 96;
+  // The fill way (weave.cpp, kFillWay) on a volume of more surface quads than its front bound at
+  // the fill (kFillMaxFront, 1024), once it placed a hex flat or inverted at the front's
+  // positions, measures every placement and keeps flat ones out of the ideal queue
+  // (Front::set_geometry_checks): on bentrod_fine its front at the fill went from 2772 quads
+  // (no search) to 1004. Every other shared surface is woven as without.
+  bool flat_checks = true;
+  // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
+  // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
+  // 4144 quads instead of reaching the fill (every 16 in all ways: 20x the CPU, no closing).
+  uint32_t relax_every = 0;
+  int relax_passes = 2;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Check every candidate operation the weave's evaluation rules out without its check
@@ -99,6 +110,9 @@ struct WeaveReport {
   // Volumes closed by the fill way, the way tried after the others failed (weave.cpp, kFillWay).
   size_t fill_volumes = 0;
   size_t shortcut_checks = 0;  // candidates ruled out and checked anyway (check_shortcuts)
+  // Front quads and operations so far (steps) when the fill way last reached its fill (its
+  // searches start there; kFillMaxFront bounds the front), 0 when it did not.
+  size_t fill_front = 0, fill_step = 0;
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };
