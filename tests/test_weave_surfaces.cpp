@@ -221,6 +221,7 @@ TEST_CASE("bentrod_fine: the fill way reaches its fill below the front bound, an
   opt.max_seconds = 600;  // a guard only
   opt.search_states = 0;
   opt.max_steps = kBentrodFineFillStep + 64;
+  opt.flat_checks = true;
   stc::Stc s;
   stc::WeaveReport rep;
   const stc::Status st = stc::weave(m, opt, s, rep, d);
@@ -233,6 +234,23 @@ TEST_CASE("bentrod_fine: the fill way reaches its fill below the front bound, an
   CHECK(st == stc::Status::weave_failed);  // the step bound, not the time guard
   CHECK(std::string(d.message()).find("step bound") != std::string::npos);
   CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
+}
+
+// Without the flat checks (the default) the fill way's front stays above kFillMaxFront, so the
+// weave fails within seconds, before any fill search.
+TEST_CASE("bentrod_fine: by default the weave fails at the fill way's front bound, without a fill search") {
+  stc::Mesh m;
+  if (!read_gmsh("bentrod_fine", m)) return;
+  stc::Diag d;
+  stc::WeaveOptions opt;
+  opt.max_seconds = 600;  // a guard only
+  stc::Stc s;
+  stc::WeaveReport rep;
+  const stc::Status st = stc::weave(m, opt, s, rep, d);
+  MESSAGE(std::string(stc::status_name(st)) << ": " << std::string(d.message()));
+  CHECK(st == stc::Status::weave_failed);
+  CHECK(rep.fill_front == 0);  // the fill was not reached
+  CHECK(s.hex_nodes.size() == 0);
 }
 
 TEST_CASE("every odd plantri surface is refused with the parity error") {

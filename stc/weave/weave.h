@@ -70,8 +70,10 @@ struct WeaveOptions {
   // the fill (kFillMaxFront, 1024), once it placed a hex flat or inverted at the front's
   // positions, measures every placement and keeps flat ones out of the ideal queue
   // (Front::set_geometry_checks): on bentrod_fine its front at the fill went from 2772 quads
-  // (no search) to 1004. Every other shared surface is woven as without.
-  bool flat_checks = true;
+  // (no search) to 1004. Every other shared surface is woven as without. Off by default: the
+  // fill's searches on that front do not close it either, and `stc weave bentrod_fine` then
+  // fails after 7.8 CPU minutes (125859 operations, 1026 front quads left) instead of 5 s.
+  bool flat_checks = false;
   // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
   // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
   // 4144 quads instead of reaching the fill (every 16 in all ways: 20x the CPU, no closing).
