@@ -483,4 +483,195 @@ TEST_CASE("cube knot: the smallest region around the knot with a valid boundary 
   CHECK(on_faces(fs, 201) == 4);
   CHECK(on_faces(fs, 189) == 4);
 }
+namespace {
+
+// The knot's hexes and those within two hexes of it, knot first: the hexes sharing a node
+// with the knot (it meets the surface only at nodes 2 and 139, so no hex two faces away has a
+// surface face), then those across their faces. (Two rings by nodes hold 207 of the 217.)
+std::vector<HexId> near_knot(const Stc& s, const Vec<Wedge>& ws) {
+  std::vector<HexId> out;
+  for (const Wedge& w : ws) out.push_back(w.hex);
+  std::vector<NodeId> ns;
+  for (HexId h : out) ns.insert(ns.end(), s.hex_nodes[h].n, s.hex_nodes[h].n + 8);
+  std::sort(ns.begin(), ns.end());
+  for (uint32_t i = 0; i < s.hex_nodes.size(); ++i) {
+    const HexId h(i);
+    if (!(s.hex_flags[h] & kHexAlive) || std::find(out.begin(), out.end(), h) != out.end()) continue;
+    const NodeId* c = s.hex_nodes[h].n;
+    if (std::any_of(c, c + 8, [&](NodeId x) { return std::binary_search(ns.begin(), ns.end(), x); }))
+      out.push_back(h);
+  }
+  const std::vector<HexId> ring = out;
+  for (HexId h : ring)
+    for (uint32_t f = 0; f < 6; ++f) {
+      const Link l = s.link[half_face(h, f)];
+      if (l.is_half_face() && std::find(out.begin(), out.end(), hex_of(l.half_face())) == out.end())
+        out.push_back(hex_of(l.half_face()));
+    }
+  return out;
+}
+
+// A message with its numbers dropped (ids differ from move to move, the reason does not).
+std::string reason_of(const char* m) {
+  std::string r;
+  for (const char* c = m; *c; ++c)
+    if (!(*c >= '0' && *c <= '9')) r += *c;
+  return r;
+}
+
+// Surface moves from the woven cube and what the resolution makes of each.
+struct SurfaceMoves {
+  Stc& s;
+  StcSnapshot& snap;
+  WedgeOptions o;
+  int tried = 0, valid = 0, resolved = 0;
+  std::vector<std::string> resolved_by;
+  std::vector<std::pair<std::string, int>> refused, stuck;  // reasons, counted
+  SurfaceMoves(Stc& st, StcSnapshot& sn) : s(st), snap(sn) {}
+
+  static void count(std::vector<std::pair<std::string, int>>& v, const std::string& why) {
+    for (auto& p : v)
+      if (p.first == why) {
+        ++p.second;
+        return;
+      }
+    v.push_back({why, 1});
+  }
+
+  // After a move (status r): refused, or its state resolved by resolve_wedges (knot search
+  // included) and checked; then back to the woven state.
+  void after(Status r, const std::string& name) {
+    Diag d;
+    ++tried;
+    if (r != Status::ok) {
+      count(refused, reason_of(d_.message()));
+      return;
+    }
+    ++valid;
+    ResolveOptions ro;
+    ResolutionReport rr;
+    const Status rs = resolve_wedges(s, ro, rr, d);
+    if (rs == Status::ok) {
+      ++resolved;
+      resolved_by.push_back(name);
+      check_resolved(s);
+    } else {
+      count(stuck, std::string(status_name(rs)) + ": " + d.message());
+    }
+    REQUIRE_OK(snap.restore(s, d));
+  }
+  Diag d_;
+};
+
+}  // namespace
+
+TEST_CASE("cube knot: surface collapses and openings within two hexes of the knot, then the resolution") {
+  Stc s;
+  Vec<Wedge> ws;
+  if (!cube_knot(s, ws)) return;
+  Diag d;
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  StepValidator v;
+  SurfaceMoves m(s, snap);
+  m.o = validating(v);
+  const std::vector<HexId> near = near_knot(s, ws);
+  // The surface faces of those hexes, and their nodes.
+  std::vector<HalfFaceId> faces;
+  std::vector<NodeId> nodes;
+  // The test takes those of hexes on the knot's surface nodes 2 and 139 (the doublets the
+  // parity argument names). Measured over all 83 surface faces of the 167 hexes near the knot
+  // (their 113 nodes): 2611 moves tried, 1065 valid, none resolved, every one stuck as below
+  // (4 min in Release).
+  const auto on_doublet = [&](HexId h) {
+    const NodeId* c = s.hex_nodes[h].n;
+    return std::count(c, c + 8, NodeId(1)) + std::count(c, c + 8, NodeId(138)) > 0;
+  };
+  for (HexId h : near)
+    for (uint32_t f = 0; f < 6; ++f)
+      if (on_doublet(h) && s.link[half_face(h, f)].is_quad()) {
+        faces.push_back(half_face(h, f));
+        const Quad4& q = s.quad_nodes[s.link[half_face(h, f)].quad()];
+        nodes.insert(nodes.end(), q.n, q.n + 4);
+      }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  MESSAGE("hexes near the knot ", near.size(), ", surface faces ", faces.size(), ", their nodes ", nodes.size());
+  // Collapses of each face by each diagonal, leaving a surface doublet only when the plain one
+  // is refused.
+  for (HalfFaceId f : faces)
+    for (uint32_t diag = 0; diag < 2; ++diag)
+      for (int dbl = 0; dbl < 2; ++dbl) {
+        WedgeOptions co = m.o;
+        co.allow_surface_doublets = dbl != 0;
+        WedgeStep st;
+        const Status r = collapse_face(s, f, diag, co, st, m.d_);
+        m.after(r, "collapse of hex " + std::to_string(hex_of(f).idx() + 1) + " face " +
+                       std::to_string(local_face(f)) + " diagonal " + std::to_string(diag) +
+                       (dbl ? " (doublet)" : ""));
+        if (r == Status::ok) break;
+      }
+  // Openings of two surface edges n2-n1, n2-n3 at n2 = 2 and 139 (n1, n3 its surface
+  // neighbours, both orders), with doublets only when the plain one is refused. Measured at
+  // every node of those faces (37): 811 moves in all, 365 valid, none resolved (98 s).
+  const NodeId at[2] = {NodeId(1), NodeId(138)};
+  for (NodeId n2 : at) {
+    std::vector<NodeId> nb;
+    for (uint32_t q = 0; q < s.quad_nodes.size(); ++q) {
+      const Quad4& x = s.quad_nodes[QuadId(q)];
+      for (int k = 0; k < 4; ++k)
+        if (x.n[k] == n2) {
+          nb.push_back(x.n[(k + 1) & 3]);
+          nb.push_back(x.n[(k + 3) & 3]);
+        }
+    }
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    for (NodeId n1 : nb)
+      for (NodeId n3 : nb) {
+        if (n1 == n3) continue;
+        for (int dbl = 0; dbl < 2; ++dbl) {
+          DrivePolicy p;
+          p.allow_doublets = dbl != 0;
+          WedgeStep st;
+          const Status r = open_edges(s, n1, n2, n3, p, m.o, st, m.d_);
+          m.after(r, "opening " + std::to_string(n1.idx() + 1) + "-" + std::to_string(n2.idx() + 1) + "-" +
+                         std::to_string(n3.idx() + 1) + (dbl ? " (doublet)" : ""));
+          if (r == Status::ok) break;
+        }
+      }
+  }
+  MESSAGE("moves tried ", m.tried, ", valid ", m.valid, ", resolved ", m.resolved);
+  for (const std::string& x : m.resolved_by) MESSAGE("resolved by ", x);
+  for (const auto& p : m.refused) MESSAGE("refused ", p.second, ": ", p.first);
+  for (const auto& p : m.stuck) MESSAGE("after a valid move ", p.second, ": ", p.first);
+  // No move leads to a hex mesh: after each the one-at-a-time pass resolves the new wedge (at
+  // the surface, away from the ball) and stops at the same four wedges, 214 stuck on 213's
+  // diagonal 144-201 (or its copy where an opening split node 144), and the knot search finds
+  // no path. The surface moved, the ball's six faces did not.
+  // 16 faces (collapses: 22 refused, 23 valid), 58 openings at nodes 2 and 139 (44 refused,
+  // 14 valid): the refusals are the two open_edges reasons (36 no pair of interior faces, 8 a
+  // surface doublet), and of collapses a doublet (5), a hex holding both diagonal nodes (10) and
+  // an undone step leaving an edge on two 2-cells (7).
+  CHECK(faces.size() == 16);
+  CHECK(m.tried == 103);
+  CHECK(m.valid == 37);
+  CHECK(m.resolved == 0);
+  int refused = 0;
+  for (const auto& p : m.refused) refused += p.second;
+  CHECK(refused == 66);
+  CHECK(m.refused.size() == 5);
+  int stuck = 0;
+  for (const auto& p : m.stuck) {
+    CAPTURE(p.first);
+    CHECK(p.first.find("none of the 4 wedges left resolves") != std::string::npos);
+    CHECK(p.first.find("collapse_wedge at hex 214: hex 213 also holds nodes ") != std::string::npos);
+    CHECK(p.first.find(" and 201") != std::string::npos);
+    stuck += p.second;
+  }
+  CHECK(stuck == m.valid);
+  CHECK(v.errors.empty());
+  CHECK(snap.same_as(s));
+}
+
 #endif
