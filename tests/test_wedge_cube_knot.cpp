@@ -674,4 +674,103 @@ TEST_CASE("cube knot: surface collapses and openings within two hexes of the kno
   CHECK(snap.same_as(s));
 }
 
+// The moves above leave the ball as it was; to change its faces a wedge must come into one of
+// the hexes outside them (202, 204, 211, 212, 213). A surface face whose chord passes one is
+// collapsed, and its wedge collapsed along the chord (chains and surface doublets allowed)
+// until it is in such a hex; from there resolve_wedges would be run.
+TEST_CASE("cube knot: a surface collapse whose wedge is collapsed on into a hex at the ball") {
+  Stc s;
+  Vec<Wedge> ws;
+  if (!cube_knot(s, ws)) return;
+  Diag d;
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  StepValidator v;
+  WedgeOptions o = validating(v);
+  o.allow_surface_doublets = true;
+  o.through_max = 8;
+  o.through_fold_faces = true;
+  const std::vector<HexId> near = near_knot(s, ws);
+  const uint32_t ball[5] = {202, 204, 211, 212, 213};
+  int crossing = 0, started = 0, reached = 0, resolved = 0, surfaced = 0, failed = 0;
+  std::vector<std::string> why;
+  for (HexId h : near)
+    for (uint32_t f = 0; f < 6; ++f) {
+      if (!s.link[half_face(h, f)].is_quad()) continue;
+      for (uint32_t diag = 0; diag < 2; ++diag) {
+        // Only faces whose chord passes a ball hex (walked across opposite faces).
+        bool crosses = false;
+        for (HalfFaceId x = half_face(h, f);;) {
+          const HexId y = hex_of(x);
+          if (std::count(ball, ball + 5, y.idx() + 1)) crosses = true;
+          const Link l = s.link[half_face(y, local_face(x) ^ 1)];
+          if (!l.is_half_face() || crosses) break;
+          x = l.half_face();
+        }
+        if (!crosses) continue;
+        ++crossing;
+        WedgeStep st;
+        Diag df;
+        if (collapse_face(s, half_face(h, f), diag, o, st, df) != Status::ok) {
+          why.push_back("face of hex " + std::to_string(h.idx() + 1) + " refused: " + df.message());
+          continue;
+        }
+        ++started;
+        Wedge w = st.next;
+        for (int k = 0; k < 40; ++k) {
+          if (std::count(ball, ball + 5, w.hex.idx() + 1)) {
+            ++reached;
+            ResolveOptions ro;
+            ResolutionReport rr;
+            Diag dr;
+            const Status r = resolve_wedges(s, ro, rr, dr);
+            if (r == Status::ok) {
+              ++resolved;
+              check_resolved(s);
+            } else {
+              why.push_back("hex " + std::to_string(h.idx() + 1) + " face " + std::to_string(f) + " into " +
+                            std::to_string(w.hex.idx() + 1) + " after " + std::to_string(k) + ": " + dr.message());
+            }
+            break;
+          }
+          WedgeStep c;
+          Diag dc;
+          if (collapse_wedge(s, w, o, c, dc) != Status::ok) {
+            ++failed;
+            why.push_back("refused at step " + std::to_string(k) + ": " + dc.message());
+            break;
+          }
+          if (c.resolved) {
+            ++surfaced;
+            break;
+          }
+          w = c.next;
+        }
+        REQUIRE_OK(snap.restore(s, d));
+      }
+    }
+  MESSAGE("crossing ", crossing, ", started ", started, ", reached a ball hex ", reached, ", resolved ", resolved, ", back at the surface ", surfaced, ", refused on the way ", failed);
+  for (const std::string& x : why) MESSAGE(x);
+  // Only three surface faces near the knot (each by both diagonals) have a chord through a
+  // ball hex (the other chords through them end at the knot); one collapse is refused (hex 89
+  // holds both diagonal nodes), and each of the five wedges is refused before it gets there:
+  // three steps would leave an edge on two 2-cells, two would pinch a hex holding both merged
+  // nodes. So no surface collapse changes the ball's faces, even with chains and doublets.
+  CHECK(crossing == 6);
+  CHECK(started == 5);
+  CHECK(reached == 0);
+  CHECK(resolved == 0);
+  CHECK(surfaced == 0);
+  CHECK(failed == 5);
+  int edge2 = 0, pinch = 0;
+  for (const std::string& x : why) {
+    edge2 += x.find("invariant 'two-cell-distinct' broken") != std::string::npos;
+    pinch += x.find(" also holds nodes ") != std::string::npos;
+  }
+  CHECK(edge2 == 3);
+  CHECK(pinch == 3);  // two on the way, one of a face
+  CHECK(v.errors.empty());
+  CHECK(snap.same_as(s));
+}
+
 #endif
