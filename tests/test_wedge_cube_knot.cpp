@@ -1,6 +1,6 @@
 // gmsh cube_coarse's knot of four wedges (hexes 214-217, issue 5): how they are glued, the ball of
-// six faces with three valence-2 nodes they fill, why every move is refused, and that pillows,
-// collapses of parts of the knot, short move sequences and the knot search find no way out.
+// six faces with three valence-2 nodes they fill, why every move is refused, and that pillows, short
+// move sequences, the knot search and surface moves at its doublets (then resolution) find no way out.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -749,7 +749,8 @@ TEST_CASE("cube knot: a surface collapse whose wedge is collapsed on into a hex 
         REQUIRE_OK(snap.restore(s, d));
       }
     }
-  MESSAGE("crossing ", crossing, ", started ", started, ", reached a ball hex ", reached, ", resolved ", resolved, ", back at the surface ", surfaced, ", refused on the way ", failed);
+  MESSAGE("crossing ", crossing, ", started ", started, ", reached a ball hex ", reached, ", resolved ", resolved,
+          ", back at the surface ", surfaced, ", refused on the way ", failed);
   for (const std::string& x : why) MESSAGE(x);
   // Only three surface faces near the knot (each by both diagonals) have a chord through a
   // ball hex (the other chords through them end at the knot); one collapse is refused (hex 89
