@@ -14,6 +14,7 @@
 
 #include "stc/check/check.h"
 #include "stc/core/hex_table.h"
+#include "stc/weave/folds.h"
 #include "stc/weave/surface_check.h"
 #include "stc/wedge/wedge.h"
 
@@ -23,14 +24,16 @@ namespace {
 // Developer knobs from the environment (STC_WEAVE_TRACE: log searches, closings and ways to
 // stderr; STC_WEAVE_VALIDATE_SEARCH: validate every search state; STC_WEAVE_DUPS: report
 // a face on three hex sides after each step; STC_WEAVE_STOP_STUCK: stop at the first stuck
-// front), read once per process rather than on every step.
+// front; STC_WEAVE_FOLDS: count folds after each step and print them per operation kind,
+// stc/weave/folds.h), read once per process rather than on every step.
 struct Knobs {
-  bool trace, validate_search, dups, stop_stuck;
+  bool trace, validate_search, dups, stop_stuck, folds;
 };
 const Knobs& knobs() {
   static const Knobs k{getenv("STC_WEAVE_TRACE") != nullptr,
                        getenv("STC_WEAVE_VALIDATE_SEARCH") != nullptr,
-                       getenv("STC_WEAVE_DUPS") != nullptr, getenv("STC_WEAVE_STOP_STUCK") != nullptr};
+                       getenv("STC_WEAVE_DUPS") != nullptr, getenv("STC_WEAVE_STOP_STUCK") != nullptr,
+                       getenv("STC_WEAVE_FOLDS") != nullptr};
   return k;
 }
 
@@ -701,6 +704,7 @@ class Weaver {
         saved_blocks_(alloc_), saved_links_(alloc_), saved_quad_links_(alloc_) {}
 
   Status run();
+  const FoldTrace& fold_trace() const { return fold_trace_; }
 
  private:
   Status weave_volume(uint32_t c);
@@ -763,6 +767,7 @@ class Weaver {
   Vec<Vec3> pos_;
   Vec<NodeId> scratch_;
   FrontSearch search_;
+  FoldTrace fold_trace_;  // STC_WEAVE_FOLDS only
   Vec<Op> plan_;
   uint64_t steps_ = 0, max_steps_ = 0;
   double estimate_ = 1;    // estimated hexes of all volumes, for the progress fraction
@@ -831,6 +836,7 @@ Status Weaver::step(Op op) {
                    out_.hex_nodes.size());
   new_epoch();  // before apply: a failed operation may have changed the front
   STC_TRY(front_.apply(op, &out_, d_));
+  if (knobs().folds) STC_TRY(fold_trace_step(fold_trace_, front_, out_, op.kind, d_));
   if (knobs().dups) {
     bool dup = false;
     if (front_.has_face_on_three_sides(face_keys_, &dup) && dup)
@@ -1881,6 +1887,13 @@ Status weave(const Mesh& surface, const WeaveOptions& options, Stc& out, WeaveRe
   report = WeaveReport(report.wedge_records.alloc());
   Weaver w(surface, options, out, report, d);
   const Status s = w.run();
+  if (knobs().folds) {
+    long by_kind[kOpKinds];
+    fprintf(stderr, "folds %zu:", fold_trace_totals(w.fold_trace(), by_kind));
+    for (int k = 0; k < kOpKinds; ++k)
+      if (by_kind[k]) fprintf(stderr, " %s %ld", op_name(OpKind(k)), by_kind[k]);
+    fprintf(stderr, "\n");
+  }
   if (s != Status::ok) out.clear();
   report.seconds = elapsed(t0);
   return s;
