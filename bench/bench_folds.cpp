@@ -26,15 +26,18 @@ void print_count(const char* name, const FoldCount& c) {
 
 int main(int argc, char** argv) {
   bool preserve = false, plain = false;
+  int avoid = 0;
   double max_seconds = 300;
   int first = 1;
   for (; first < argc && argv[first][0] == '-'; ++first) {
     if (!strcmp(argv[first], "--preserve-surface")) preserve = true;
     else if (!strcmp(argv[first], "--plain")) plain = true;  // first closing, no trials
+    else if (!strcmp(argv[first], "--avoid-folds") && first + 1 < argc)
+      avoid = atoi(argv[++first]);
     else if (!strcmp(argv[first], "--max-seconds") && first + 1 < argc)
       max_seconds = atof(argv[++first]);
     else {
-      fprintf(stderr, "usage: bench_folds [--preserve-surface] [--plain] [--max-seconds S] "
+      fprintf(stderr, "usage: bench_folds [--preserve-surface] [--plain] [--avoid-folds 1|2] [--max-seconds S] "
                       "SURFACE.obj...\n");
       return 2;
     }
@@ -51,6 +54,7 @@ int main(int argc, char** argv) {
     ro.wedge.validate = true;
     WeaveOptions wo;
     wo.max_seconds = max_seconds;
+    wo.avoid_folds = uint8_t(avoid);
     if (!plain) wo.resolve = &ro;
     Stc s;
     WeaveReport wr;
@@ -61,7 +65,8 @@ int main(int argc, char** argv) {
     if (st == Status::ok) {
       FoldCount woven;
       if (count_stc_folds(s, m.xyz.size(), woven, nullptr, 0, d) != Status::ok) return 1;
-      printf(", \"hexes\": %zu, \"wedges\": %zu, ", wr.hexes, wr.wedges);
+      printf(", \"hexes\": %zu, \"wedges\": %zu, \"fold_refusals\": %zu, ", wr.hexes, wr.wedges,
+             wr.fold_refusals);
       print_count("woven", woven);
       Status rs = Status::ok;
       ResolutionReport rr;

@@ -705,6 +705,7 @@ class Weaver {
 
   Status run();
   const FoldTrace& fold_trace() const { return fold_trace_; }
+  bool makes_fold(Op op);
 
  private:
   Status weave_volume(uint32_t c);
@@ -768,6 +769,10 @@ class Weaver {
   Vec<NodeId> scratch_;
   FrontSearch search_;
   FoldTrace fold_trace_;  // STC_WEAVE_FOLDS only
+  Front fold_front_;      // avoid_folds: front_ with the operation tried
+  Stc fold_raw_;          // avoid_folds 2: out_'s hexes with it
+  FoldTrace fold_base_, fold_after_;  // avoid_folds 2: folds before and after it
+  uint64_t fold_base_steps_ = 0;      // steps_ + 1 when fold_base_ was counted
   Vec<Op> plan_;
   uint64_t steps_ = 0, max_steps_ = 0;
   double estimate_ = 1;    // estimated hexes of all volumes, for the progress fraction
@@ -857,6 +862,43 @@ Status Weaver::step(Op op) {
     }
   }
   return progress(false);
+}
+
+// avoid_folds: whether op makes a fold (weave.h says how each level tells). A copy that cannot
+// be made or an operation that fails there is no fold.
+bool Weaver::makes_fold(Op op) {
+  Diag d;
+  if (fold_front_.copy_from(front_, d) != Status::ok) return false;
+  bool fold = false;
+  if (opt_.avoid_folds >= 2) {
+    Stc& t = fold_raw_;
+    if (fold_base_steps_ != steps_ + 1) {  // folds of the current state, once per step
+      if (fold_trace_step(fold_base_, front_, out_, op.kind, d) != Status::ok) return false;
+      fold_base_steps_ = steps_ + 1;
+    }
+    if (!t.hex_nodes.copy_from(out_.hex_nodes) || !t.hex_flags.copy_from(out_.hex_flags) ||
+        !t.hex_block.copy_from(out_.hex_block) || !t.link.copy_from(out_.link) ||
+        !t.quad_link.copy_from(out_.quad_link))
+      return false;
+    if (fold_front_.apply(op, &t, d) != Status::ok) return false;
+    fold_after_.last = 0;
+    fold_after_.last_hexes = 0;
+    fold_after_.log.clear();
+    if (fold_trace_step(fold_after_, fold_front_, t, op.kind, d) != Status::ok) return false;
+    fold = fold_after_.last > fold_base_.last;
+  } else {
+    if (fold_front_.apply(op, nullptr, d) != Status::ok) return false;
+    for (NodeId v : fold_front_.touched()) {
+      const NodeId r = fold_front_.find(v);
+      if (fold_front_.valence(r) == 2 && !(r.idx() < front_.num_nodes() && front_.valence(r) == 2)) {
+        fold = true;
+        break;
+      }
+    }
+  }
+  fold_front_.touched().clear();
+  if (fold) ++rep_.fold_refusals;
+  return fold;
 }
 
 // Re-evaluates the nodes an operation touched and their front neighbours.
@@ -1646,13 +1688,16 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       // the score it was queued with, and requeued with its new score otherwise (the state
       // does not change meanwhile, so this ends).
       if (v < evald_.size() && evald_[v] == epoch_) {
-        have = true;  // queued in this epoch: evaluating again gives the same operation
+        // queued in this epoch: evaluating again gives the same operation
+        if (opt_.avoid_folds && makes_fold(op)) continue;
+        have = true;
         break;
       }
       const Candidate cnd = evaluate(front_, NodeId(v), queue_mode_);
       if (v < evald_.size()) evald_[v] = epoch_;
       if (cnd.op.kind == OpKind::none) continue;
       if (cnd.op.kind == op.kind && cnd.op.dart == op.dart) {
+        if (opt_.avoid_folds && makes_fold(op)) continue;
         have = true;
         break;
       }

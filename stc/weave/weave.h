@@ -66,6 +66,13 @@ struct WeaveOptions {
   // only on volumes of at most this many surface quads: on cube_coarse (144 quads) they made a
   // failing weave 15 times slower and found nothing.
   uint32_t resolve_ways_max_quads = 96;
+  // The greedy refuses an operation from its queue that makes a fold (two faces sharing two
+  // edges at a node, stc/weave/folds.h), tried on a copy: 1: a new front node of valence 2 (two
+  // front quads, hex sides or surface quads, sharing two edges at it), on a copy of the front;
+  // 2: more folds among all hexes than before (count_folds), on a copy of the front and hexes,
+  // O(hexes) per queued operation: for measuring on surfaces of a few hundred quads. The
+  // searches and the full scan of a stuck front are unchanged. 0: the weave as before.
+  uint8_t avoid_folds = 0;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Run check_stc on the result before returning.
@@ -94,6 +101,7 @@ struct WeaveReport {
   size_t closing_kinds[4] = {};
   // Volumes closed by the fill way, the way tried after the others failed (weave.cpp, kFillWay).
   size_t fill_volumes = 0;
+  size_t fold_refusals = 0;  // queued operations avoid_folds refused
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };
