@@ -98,6 +98,31 @@ TEST_CASE("folds: a hex with two opposite corners of a face merged folds on itse
   CHECK(c2.same_hex == 2);
 }
 
+TEST_CASE("folds: the 3x3x3 box weaves without folds, and avoid_folds keeps its 27 hexes") {
+  Mesh m;
+  Diag d;
+  REQUIRE_OK(read_obj(STC_SOURCE_DIR "/examples/data/box_3x3x3.obj", m, d));
+  for (uint8_t level = 0; level <= 2; ++level) {
+    CAPTURE(int(level));
+    WeaveOptions o;
+    o.avoid_folds = level;
+    Stc s;
+    WeaveReport wr;
+    REQUIRE_OK(weave(m, o, s, wr, d));
+    REQUIRE_OK(check_stc(s, d));
+    FoldCount c;
+    REQUIRE_OK(count_stc_folds(s, m.xyz.size(), c, nullptr, 0, d));
+    CHECK(wr.hexes == 27);
+    CHECK(wr.wedges == 0);
+    CHECK(c.folds == 0);
+    CHECK(c.duplicate_hexes == 0);
+    // Level 1 refuses placements leaving a valence-2 front node that a later glue joins away
+    // (measured: 8); level 2 counts folds and finds none made.
+    if (level == 1) CHECK(wr.fold_refusals > 0);
+    else CHECK(wr.fold_refusals == 0);
+  }
+}
+
 // Release only: the weave of the sphere takes about a second here, tens under ASan.
 #ifdef NDEBUG
 TEST_CASE("folds: sphere_coarse's first closing folds all over, at interior nodes") {
