@@ -147,10 +147,21 @@ TEST_CASE("folds: sphere_coarse's first closing folds all over, at interior node
   CHECK(c.duplicate_hexes >= 1);
   CHECK(c.max_node_hexes > 40);
   REQUIRE(list.size() == c.folds - c.same_hex);
+  // Nodes of the wedge hexes: a fold away from them is not the knot's own.
+  std::vector<char> wedge_node(s.node_xyz.size(), 0);
+  for (HexId h : s.hex_nodes.ids())
+    if (s.hex_flags[h] & kHexWedge)
+      for (NodeId n : s.hex_nodes[h].n) wedge_node[n.idx()] = 1;
+  size_t at_wedge = 0, wedge_hex = 0;
   for (const Fold& f : list) {
     const Hex8& x = s.hex_nodes[HexId(f.hex_a)];
     const Hex8& y = s.hex_nodes[HexId(f.hex_b)];
     CHECK(shared_edges(x, f.face_a, y, f.face_b) >= 2);
+    at_wedge += wedge_node[f.v.idx()];
+    wedge_hex += (s.hex_flags[HexId(f.hex_a)] & kHexWedge) || (s.hex_flags[HexId(f.hex_b)] & kHexWedge);
   }
+  MESSAGE(at_wedge << " folds at a node of a wedge hex, " << wedge_hex << " with a face of one");
+  // Measured: most folds are away from the four wedges.
+  CHECK(at_wedge < list.size() / 2);
 }
 #endif
