@@ -72,6 +72,10 @@ struct WeaveOptions {
   // 2: more folds among all hexes than before (count_folds), on a copy of the front and hexes,
   // O(hexes) per queued operation: for measuring on surfaces of a few hundred quads. The
   // searches and the full scan of a stuck front are unchanged. 0: the weave as before.
+  // Measured (first closing, folds not of one hex): cube_coarse 217 hexes, 4 wedges, 132 folds
+  // -> 1: 289, 4, 179 / 2: 218, 12, 130; sphere_coarse 943, 4, 185 -> 1: 431, 12, 216 / 2:
+  // over 300 s. No level resolved a gmsh weave: the refused placements are made by the
+  // searches or others like them (most folds come from hex placements, not from glues).
   uint8_t avoid_folds = 0;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
