@@ -79,6 +79,17 @@ struct WeaveOptions {
   // 4144 quads instead of reaching the fill (every 16 in all ways: 20x the CPU, no closing).
   uint32_t relax_every = 0;
   int relax_passes = 2;
+  // The greedy refuses an operation from its queue that makes a fold (two faces sharing two
+  // edges at a node, stc/weave/folds.h), tried on a copy: 1: a new front node of valence 2 (two
+  // front quads, hex sides or surface quads, sharing two edges at it), on a copy of the front;
+  // 2: more folds among all hexes than before (count_folds), on a copy of the front and hexes,
+  // O(hexes) per queued operation: for measuring on surfaces of a few hundred quads. The
+  // searches and the full scan of a stuck front are unchanged. 0: the weave as before.
+  // Measured (first closing, folds not of one hex): cube_coarse 217 hexes, 4 wedges, 132 folds
+  // -> 1: 289, 4, 179 / 2: 218, 12, 130; sphere_coarse 943, 4, 185 -> 1: 431, 12, 216 / 2:
+  // over 300 s. No level resolved a gmsh weave: the refused placements are made by the
+  // searches or others like them (most folds come from hex placements, not from glues).
+  uint8_t avoid_folds = 0;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;
   // Check every candidate operation the weave's evaluation rules out without its check
@@ -115,6 +126,7 @@ struct WeaveReport {
   // Front quads and operations so far (steps) when the fill way last reached its fill (its
   // searches start there; kFillMaxFront bounds the front), 0 when it did not.
   size_t fill_front = 0, fill_step = 0;
+  size_t fold_refusals = 0;  // queued operations avoid_folds refused
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
 };
