@@ -1113,8 +1113,8 @@ Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, s
 // when no pillow is strictly better. always: po.layers layers without trials. m is scratch (the
 // caller rebuilds it from s).
 Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::BoundaryPillowOptions& po,
-                       const stc::WedgeOptions& wo, bool always, stc::Mesh& m, PillowTrial& t,
-                       SmoothMemo*& memo, stc::Alloc& a, stc::Diag& d) {
+                       const stc::WedgeOptions& wo, bool always, double deadline, stc::Mesh& m,
+                       PillowTrial& t, SmoothMemo*& memo, stc::Alloc& a, stc::Diag& d) {
   STC_TRY(stc::geom::boundary_shape(s, 0.2, t.shape, d));
   if (always) return stc::geom::pillow_boundary(s, po, wo, t.pillow, d);
   STC_TRY(mesh_from_stc(s, m, d));
@@ -1130,6 +1130,11 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   SmoothMemo* cur = make<SmoothMemo>(a);
   const auto smooth_trial = [&]() {
     const bool keep = cur && cur->before.xyz.copy_from(m.xyz) && cur->before.hexes.copy_from(m.hexes);
+    // The weave's time limit (deadline, 0: none) bounds the trials' smoothing too.
+    if (deadline > 0) {
+      so.max_seconds = deadline - now_seconds();
+      if (so.max_seconds <= 0) return d.fail(Status::limit_exceeded, "time limit reached before the boundary pillow's trials");
+    }
     const Status s2 = smooth_on_surface(m, input, so, r, a, d);
     if (s2 == Status::ok && keep && cur->after.copy_from(m.xyz)) {
       cur->options = so;
@@ -1189,7 +1194,7 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   destroy(a, surface);
   destroy(a, cur);
   t.seconds = now_seconds() - t0;
-  if (st == Status::out_of_memory) return st;
+  if (st == Status::out_of_memory || st == Status::limit_exceeded) return st;
   d.clear();  // a pillow that failed its checks is not kept, and is no failure of the weave
   if (best == made && made > 0) {
     t.pillow.layers = best;
@@ -1284,8 +1289,8 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     stc::geom::BoundaryPillowOptions po;
     po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 2u;
     st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
-                         o.boundary_pillow == STC_PILLOW_ALWAYS, *m, pt, memo, ctx->alloc,
-                         ctx->diag);
+                         o.boundary_pillow == STC_PILLOW_ALWAYS, bridge.deadline, *m, pt, memo,
+                         ctx->alloc, ctx->diag);
     if (st == Status::ok) wr.hexes = pt.pillow.hexes_after;
   }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);

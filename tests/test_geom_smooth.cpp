@@ -581,6 +581,32 @@ TEST_CASE("input errors") {
   }
 }
 
+// SmoothOptions::max_seconds: stc_weave passes what is left of its time limit to the boundary
+// pillow's trial smoothing (a fuzzer input smoothed for 29 s under a 1 s limit).
+TEST_CASE("a time limit stops every phase: limit_exceeded, a finite mesh no worse than given") {
+  Mesh m;
+  make_box(m, 8);
+  const Vec<uint8_t> fixed = boundary_fixed(m);
+  perturb(m, fixed, 0.45, 20240601);
+  Diag d;
+  SmoothOptions o;
+  o.laplacian_iterations = 20;
+  o.max_seconds = 1e-9;  // past before the first sweep ends
+  SmoothReport r;
+  CHECK(smooth_mesh(m, fixed, o, r, d) == Status::limit_exceeded);
+  CHECK(std::string(d.message()).find("time limit") != std::string::npos);
+  CHECK(r.laplacian_iterations <= 1);
+  CHECK(r.iterations <= 1);
+  CHECK(r.restarts == 0);
+  CHECK(r.global_untangles == 0);
+  for (NodeId n : m.xyz.ids()) CHECK((std::isfinite(m.xyz[n].x) && std::isfinite(m.xyz[n].y) && std::isfinite(m.xyz[n].z)));
+  CHECK(r.inverted_after <= r.inverted_before);
+  o.max_seconds = -1;
+  CHECK(smooth_mesh(m, fixed, o, r, d) == Status::invalid_argument);
+  o.max_seconds = 0;  // none: the same smoothing as without the field
+  CHECK(smooth_mesh(m, fixed, o, r, d) == Status::ok);
+}
+
 TEST_CASE("boundary nodes marked 2 slide on the given surface and untangle what fixing them cannot") {
   // A 4^3 box whose top-face node (1,1,4) was pushed along the face past its neighbour at
   // (2,1,4): the hexes under it fold. Kept fixed, the node keeps them folded whatever the

@@ -93,6 +93,7 @@ void hex_points(const Mesh& m, HexId h, Vec3 out[8]) {
 
 int histogram_bin(double sj) {
   if (!(sj > -1.0)) return 0;  // also NaN
+  if (!(sj < 1.0)) return kHistogramBins - 1;  // also +infinity, which no int holds
   // (sj + 1) * 5 is exact at sj = -1, 0 and 1, so 0 (inverted) starts bin 5 exactly.
   const int k = static_cast<int>(std::floor((sj + 1.0) * 5.0));
   return k < 0 ? 0 : (k >= kHistogramBins ? kHistogramBins - 1 : k);

@@ -850,6 +850,14 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   const Clock::time_point t0 = Clock::now();
   r = SmoothReport();
   STC_TRY(check_input(m, fixed, d));
+  if (!(o.max_seconds >= 0))
+    return d.fail(Status::invalid_argument, "smoothing max_seconds %g must be >= 0", o.max_seconds);
+  // SmoothOptions::max_seconds: every loop stops once it is past; the call then fails.
+  bool timed_out = false;
+  const auto over = [&]() {
+    if (!timed_out && o.max_seconds > 0 && seconds_since(t0) > o.max_seconds) timed_out = true;
+    return timed_out;
+  };
   if (!(o.tolerance >= 0) || !(o.untangle_epsilon > 0) || !(o.flat_epsilon >= 0))
     return d.fail(Status::invalid_argument,
                   "smoothing tolerance %g must be >= 0, untangle epsilon %g > 0, flat epsilon %g "
@@ -928,7 +936,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   };
 
   const Clock::time_point tl = Clock::now();
-  for (uint32_t it = 0; it < o.laplacian_iterations && r.free_nodes; ++it) {
+  for (uint32_t it = 0; it < o.laplacian_iterations && r.free_nodes && !over(); ++it) {
     ++r.laplacian_iterations;
     if (s.laplacian_sweep() <= o.tolerance) {
       r.laplacian_converged = true;
@@ -949,7 +957,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     const Clock::time_point topt = Clock::now();
     for (uint32_t v = 0; v < m.xyz.size(); ++v) active[v] = s.free_node(v) ? 1 : 0;
     r.converged = false;
-    for (uint32_t it = 0; it < o.max_iterations && r.free_nodes; ++it) {
+    for (uint32_t it = 0; it < o.max_iterations && r.free_nodes && !over(); ++it) {
       ++r.iterations;
       // The floor is the mesh's min scaled Jacobian at the start of the sweep: a move may lower
       // the min of its own patch, but never below the floor, so the mesh's min never decreases.
@@ -978,7 +986,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   Vec<uint8_t> held(m.xyz.raw().alloc());
   uint32_t untangled_at = 0;  // best_updates after the last run: the same start gives the same end
   const auto untangle_globally = [&]() -> Status {
-    if (!o.global_untangle || !r.free_nodes || !best_inverted) return Status::ok;
+    if (!o.global_untangle || !r.free_nodes || !best_inverted || over()) return Status::ok;
     if (r.global_untangles && untangled_at == best_updates) return Status::ok;
     if (!best_is_current) (void)m.xyz.copy_from(best);
     if (held.empty()) {
@@ -1012,12 +1020,12 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   // previous round's beta (see smooth.h).
   if (o.untangle_iterations && r.free_nodes && best_inverted) {
     double beta = o.untangle_beta;
-    for (uint32_t round = 0; round < o.untangle_rounds && best_inverted; ++round, beta /= 5) {
+    for (uint32_t round = 0; round < o.untangle_rounds && best_inverted && !over(); ++round, beta /= 5) {
       if (!best_is_current) (void)m.xyz.copy_from(best);  // same size: no allocation
       const Clock::time_point tu = Clock::now();
       QualityStats q;
       q.inverted = best_inverted;  // of the state the sweeps start from
-      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
+      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted && !over(); ++it) {
         ++r.untangle_iterations;
         const double moved = s.untangle_sweep(beta, &r.untangle_moves, &r.slide_moves);
         mesh_quality(m, q);
@@ -1038,7 +1046,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   // Restarts (smooth.h): the nodes near the inverted hexes of the best state are shaken, then
   // untangled and optimised again; any state better than the best is kept.
   for (uint32_t rs = 0; rs < o.untangle_restarts && o.untangle_iterations && r.free_nodes &&
-                        best_inverted;
+                        best_inverted && !over();
        ++rs) {
     if (!best_is_current) (void)m.xyz.copy_from(best);
     ++r.restarts;
@@ -1048,8 +1056,8 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     mesh_quality(m, q);
     if (!consider(2, q, true)) return d.fail(Status::out_of_memory, "out of memory for node positions");
     double beta = o.untangle_beta;
-    for (uint32_t round = 0; round < o.restart_rounds && q.inverted; ++round, beta /= 5) {
-      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted; ++it) {
+    for (uint32_t round = 0; round < o.restart_rounds && q.inverted && !over(); ++round, beta /= 5) {
+      for (uint32_t it = 0; it < o.untangle_iterations && q.inverted && !over(); ++it) {
         ++r.untangle_iterations;
         const double moved = s.untangle_sweep(beta, &r.untangle_moves, &r.slide_moves);
         mesh_quality(m, q);
@@ -1072,7 +1080,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     Vec<uint8_t> cand(m.xyz.raw().alloc()), pos0(m.xyz.raw().alloc());
     const double below = o.maxmin_threshold;
     if (pos0.reserve(4u * 64u)) {
-      for (uint32_t sw = 0; sw < o.maxmin_sweeps; ++sw) {
+      for (uint32_t sw = 0; sw < o.maxmin_sweeps && !over(); ++sw) {
         size_t any = 0;
         if (!s.mark_near(cand, o.maxmin_rings, [below](double sj) { return sj < below; }, &any) ||
             !any)
@@ -1082,6 +1090,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
         size_t moved = s.maxmin_sweep(cand, pos0, &r.maxmin_evals, o.maxmin_budget, &r.slide_moves);
         // Then the joint search on each hex still inverted or nearly flat.
         for (HexId h : m.hexes.ids()) {
+          if (over()) break;
           Vec3 p[8];
           hex_points(m, h, p);
           if (hex_scaled_jacobian(p) < o.maxmin_joint_threshold)
@@ -1104,6 +1113,10 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   r.min_sj_after = r.after.min;
   r.inverted_after = r.after.inverted;
   r.seconds = seconds_since(t0);
+  if (timed_out)
+    return d.fail(Status::limit_exceeded,
+                  "smoothing stopped at its time limit of %g s (the best state so far is kept)",
+                  o.max_seconds);
   return Status::ok;
 }
 

@@ -49,6 +49,10 @@ struct SmoothOptions {
   // Keep a Laplacian move only if the patch's min corner scaled Jacobian does not drop.
   bool laplacian_guarded = false;
   uint32_t max_iterations = 200;  // optimiser sweeps; 0 skips the optimiser
+  // Bound on wall-clock seconds (0: none): past it every phase stops, the best state so far is
+  // left in the mesh and the call fails limit_exceeded (stc_weave passes what is left of its
+  // max_seconds, so a time limit bounds the pillow trials' smoothing too).
+  double max_seconds = 0;
   // Stop a phase when no node moved more than tolerance times its mean edge length in a sweep.
   double tolerance = 1e-3;
   bool keep_min_quality = true;
