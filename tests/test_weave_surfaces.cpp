@@ -184,22 +184,36 @@ static bool read_gmsh(const char* name, stc::Mesh& m) {
 #endif
 }
 
+// A gmsh surface woven with the case's options (max_seconds a guard only: the weave's bounds end
+// it first): its status, message and report, and the STC left, printed as a MESSAGE.
+struct GmshWeave {
+  stc::Stc s;
+  stc::WeaveReport rep;
+  stc::Status st = stc::Status::ok;
+  std::string msg;
+
+  // False (the case returns) when the surface is absent or the build is a debug one.
+  bool run(const char* name, const stc::WeaveOptions& opt) {
+    stc::Mesh m;
+    if (!read_gmsh(name, m)) return false;
+    stc::Diag d;
+    st = stc::weave(m, opt, s, rep, d);
+    msg = d.message();
+    MESSAGE(std::string(stc::status_name(st)) << ": " << msg << "; fill at step " << rep.fill_step
+                                              << " with " << rep.fill_front << " front quads");
+    return true;
+  }
+};
+
 // bentrod_coarse: the three usual ways do not close it (their fronts leave the volume: at 800
 // hexes half of the front's corners lie outside the surface's bounding box). Each ends at its
 // bound on hexes, four times the volume's estimate and surface quads (3372), within seconds of
 // CPU instead of running into the caller's time limit (before: the last way went on towards
 // 137000 operations); the fill way then closes it (issue 4), still within the guard.
-TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, and the fill way closes it") {
-  stc::Mesh m;
-  if (!read_gmsh("bentrod_coarse", m)) return;
-  stc::Diag d;
+TEST_CASE_FIXTURE(GmshWeave, "bentrod_coarse: the ways end at their bounds, not at the time limit, and the fill way closes it") {
   stc::WeaveOptions opt;
-  opt.max_seconds = 300;  // a guard only: the bounds on hexes end the three ways long before
-  stc::Stc s;
-  stc::WeaveReport rep;
-  const stc::Status st = stc::weave(m, opt, s, rep, d);
-  const std::string msg = d.message();
-  MESSAGE(std::string(stc::status_name(st)) << ": " << msg);
+  opt.max_seconds = 300;  // the bounds on hexes end the three ways long before
+  if (!run("bentrod_coarse", opt)) return;
   CHECK(st == stc::Status::ok);  // not limit_exceeded
   CHECK(rep.fill_volumes == 1);
   CHECK(s.hex_nodes.size() == rep.hexes);
@@ -213,41 +227,27 @@ TEST_CASE("bentrod_coarse: the ways end at their bounds, not at the time limit, 
 // searches (none runs before the fill on this surface; each after it costs 10-50 s) and is
 // bounded by its operations just past the fill: it must end weave_failed by that bound, not the
 // time guard, having reached the fill below kFillMaxFront, with `out` left empty.
-TEST_CASE("bentrod_fine: the fill way reaches its fill below the front bound, and the weave ends by its bounds") {
-  stc::Mesh m;
-  if (!read_gmsh("bentrod_fine", m)) return;
-  stc::Diag d;
+TEST_CASE_FIXTURE(GmshWeave, "bentrod_fine: the fill way reaches its fill below the front bound, and the weave ends by its bounds") {
   stc::WeaveOptions opt;
-  opt.max_seconds = 600;  // a guard only
+  opt.max_seconds = 600;
   opt.search_states = 0;
   opt.max_steps = kBentrodFineFillStep + 64;
   opt.flat_checks = true;
-  stc::Stc s;
-  stc::WeaveReport rep;
-  const stc::Status st = stc::weave(m, opt, s, rep, d);
-  MESSAGE(std::string(stc::status_name(st)) << ": " << std::string(d.message())
-                                            << "; fill at step " << rep.fill_step << " with "
-                                            << rep.fill_front << " front quads");
+  if (!run("bentrod_fine", opt)) return;
   CHECK(rep.fill_step == kBentrodFineFillStep);
   CHECK(rep.fill_front > 0);
   CHECK(rep.fill_front <= 1024);  // kFillMaxFront
   CHECK(st == stc::Status::weave_failed);  // the step bound, not the time guard
-  CHECK(std::string(d.message()).find("step bound") != std::string::npos);
+  CHECK(msg.find("step bound") != std::string::npos);
   CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
 }
 
 // Without the flat checks (the default) the fill way's front stays above kFillMaxFront, so the
 // weave fails within seconds, before any fill search.
-TEST_CASE("bentrod_fine: by default the weave fails at the fill way's front bound, without a fill search") {
-  stc::Mesh m;
-  if (!read_gmsh("bentrod_fine", m)) return;
-  stc::Diag d;
+TEST_CASE_FIXTURE(GmshWeave, "bentrod_fine: by default the weave fails at the fill way's front bound, without a fill search") {
   stc::WeaveOptions opt;
-  opt.max_seconds = 600;  // a guard only
-  stc::Stc s;
-  stc::WeaveReport rep;
-  const stc::Status st = stc::weave(m, opt, s, rep, d);
-  MESSAGE(std::string(stc::status_name(st)) << ": " << std::string(d.message()));
+  opt.max_seconds = 600;
+  if (!run("bentrod_fine", opt)) return;
   CHECK(st == stc::Status::weave_failed);
   CHECK(rep.fill_front == 0);  // the fill was not reached
   CHECK(s.hex_nodes.size() == 0);

@@ -19,17 +19,6 @@ using namespace stc::wedgetest;
 #ifdef NDEBUG
 namespace {
 
-// The woven cube and its four wedges, in hex order; false (skipped) without the surfaces.
-bool cube_knot(Stc& s, Vec<Wedge>& ws) {
-  if (!weave_cube_coarse(s)) return false;
-  Diag d;
-  REQUIRE(count_live_hexes(s) == 217);
-  REQUIRE_OK(find_wedges(s, ws, d));
-  REQUIRE(ws.size() == 4);
-  for (uint32_t k = 0; k < 4; ++k) REQUIRE(ws[k].hex.idx() + 1 == 214 + k);
-  return true;
-}
-
 std::string side_of(const Stc& s, const Vec<Wedge>& ws, uint32_t k, int side) {
   const Wedge& w = ws[k];
   return wedge_role(s, ws, s.link[half_face(w.hex, side < 4 ? w.sides[side] : w.base_face)]);
@@ -68,20 +57,10 @@ int shared_edges(const BallFace& a, const BallFace& b) {
       n += (a.n[i] == b.n[j] && a.n[(i + 1) & 3] == b.n[(j + 3) & 3]);
   return n;
 }
-
-WedgeOptions validating(StepValidator& v) {
-  WedgeOptions o;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
-  return o;
-}
-
 }  // namespace
 
-TEST_CASE("cube knot: four wedges glued side to side and base to side, and the faces outside") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: four wedges glued side to side and base to side, and the faces outside") {
+  if (!ready) return;
   // Apexes: 214 and 217 share node 194.
   CHECK(ws[0].apex.idx() + 1 == 194);
   CHECK(ws[1].apex.idx() + 1 == 139);
@@ -102,11 +81,8 @@ TEST_CASE("cube knot: four wedges glued side to side and base to side, and the f
     }
 }
 
-TEST_CASE("cube knot: the ball meets the mesh through six faces with three valence-2 nodes") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: the ball meets the mesh through six faces with three valence-2 nodes") {
+  if (!ready) return;
   const std::vector<BallFace> fs = ball_faces(s, ws);
   REQUIRE(fs.size() == 6);
   std::vector<uint32_t> hexes;
@@ -160,15 +136,8 @@ TEST_CASE("cube knot: the ball meets the mesh through six faces with three valen
   CHECK(surf[193] == 0);
 }
 
-TEST_CASE("cube knot: every single move of every wedge is refused, for a reason the ball explains") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  StepValidator v;
-  const WedgeOptions o = validating(v);
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: every single move of every wedge is refused, for a reason the ball explains") {
+  if (!ready) return;
   // Collapses: 214's merge 144-201 and 215's merge 194-189 are diagonals of faces of 213 and 216
   // (the doublet pairs); 216 and 217 are glued across both faces of a side pair.
   const char* why[4] = {"hex 213 also holds nodes 144 and 201", "hex 216 also holds nodes 194 and 189",
@@ -227,15 +196,8 @@ TEST_CASE("cube knot: every single move of every wedge is refused, for a reason 
   CHECK(v.steps == 0);
 }
 
-TEST_CASE("cube knot: a pillow of any hex at the ball leaves the knot collapse refused, or the knot comes back") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  StepValidator v;
-  const WedgeOptions o = validating(v);
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: a pillow of any hex at the ball leaves the knot collapse refused, or the knot comes back") {
+  if (!ready) return;
   // The five hexes outside the ball's faces and the four wedges.
   const uint32_t pool[9] = {202, 204, 211, 212, 213, 214, 215, 216, 217};
   int refused = 0, back = 0;
@@ -329,16 +291,10 @@ struct MoveTree {
 
 }  // namespace
 
-TEST_CASE("cube knot: no sequence of four moves with up to two pillows leaves no wedge") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  StepValidator v;
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: no sequence of four moves with up to two pillows leaves no wedge") {
+  if (!ready) return;
   MoveTree t(s);
-  t.o = validating(v);
+  t.o = o;
   t.run(4, 2);
   // Measured: 1,400-1,900 moves applied; with chains (through_max 8, through_fold_faces,
   // surface doublets), depth 5 and three pillows, 46,000 to 161,000, none wedge-free either.
@@ -348,13 +304,8 @@ TEST_CASE("cube knot: no sequence of four moves with up to two pillows leaves no
   CHECK(snap.same_as(s));
 }
 
-TEST_CASE("cube knot: the pipeline's knot search stops at its budget, and ten times more finds nothing") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: the pipeline's knot search stops at its budget, and ten times more finds nothing") {
+  if (!ready) return;
   // Default options: the search's budget is search_work / hexes = 200000 / 217 = 921 trials,
   // all used (`stc weave` reports the same 921).
   {
@@ -419,10 +370,8 @@ bool valid_boundary(const std::vector<BallFace>& fs) {
 
 }  // namespace
 
-TEST_CASE("cube knot: the smallest region around the knot with a valid boundary takes hexes 202 and 213") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: the smallest region around the knot with a valid boundary takes hexes 202 and 213") {
+  if (!ready) return;
   // The hexes across the knot's faces and across theirs (14), regions of the knot and up to
   // two of them: only knot + 202 + 213 is bounded validly (the doublets 2 and 194 go inside with
   // 213, 139 with 202).
@@ -565,16 +514,10 @@ struct SurfaceMoves {
 
 }  // namespace
 
-TEST_CASE("cube knot: surface collapses and openings within two hexes of the knot, then the resolution") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  StepValidator v;
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: surface collapses and openings within two hexes of the knot, then the resolution") {
+  if (!ready) return;
   SurfaceMoves m(s, snap);
-  m.o = validating(v);
+  m.o = o;
   const std::vector<HexId> near = near_knot(s, ws);
   // The surface faces of those hexes, and their nodes.
   std::vector<HalfFaceId> faces;
@@ -678,15 +621,8 @@ TEST_CASE("cube knot: surface collapses and openings within two hexes of the kno
 // the hexes outside them (202, 204, 211, 212, 213). A surface face whose chord passes one is
 // collapsed, and its wedge collapsed along the chord (chains and surface doublets allowed)
 // until it is in such a hex; from there resolve_wedges would be run.
-TEST_CASE("cube knot: a surface collapse whose wedge is collapsed on into a hex at the ball") {
-  Stc s;
-  Vec<Wedge> ws;
-  if (!cube_knot(s, ws)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  StepValidator v;
-  WedgeOptions o = validating(v);
+TEST_CASE_FIXTURE(CubeKnot, "cube knot: a surface collapse whose wedge is collapsed on into a hex at the ball") {
+  if (!ready) return;
   o.allow_surface_doublets = true;
   o.through_max = 8;
   o.through_fold_faces = true;

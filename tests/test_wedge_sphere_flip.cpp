@@ -177,14 +177,8 @@ bool has_filling(const std::vector<Quad>& b, int max_hexes, int new_nodes) {
 
 }  // namespace
 
-TEST_CASE("sphere flip: the only drive into the ball's outside hexes is wedge 940's, between 936 and 939, and it forms a degree-2 2-cell and leaves the knot") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
+TEST_CASE_FIXTURE(SphereKnot, "sphere flip: the only drive into the ball's outside hexes is wedge 940's, between 936 and 939, and it forms a degree-2 2-cell and leaves the knot") {
+  if (!ready) return;
   REQUIRE(ws.size() == 4);
   DriveCandidate only;
   uint32_t total = 0;
@@ -206,10 +200,6 @@ TEST_CASE("sphere flip: the only drive into the ball's outside hexes is wedge 94
   REQUIRE(s.dual_valid);
   Degree2Count before;
   REQUIRE_OK(count_degree2(s, before, d));
-  StepValidator v;
-  WedgeOptions o;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
   WedgeStep st;
   REQUIRE_OK(drive_wedge(s, ws[0], only, o, st, d));
   CHECK(v.errors.empty());
@@ -231,9 +221,8 @@ TEST_CASE("sphere flip: the only drive into the ball's outside hexes is wedge 94
   CHECK(snap.same_as(s));
 }
 
-TEST_CASE("sphere flip: at doublet 976, 938 and 939 have the same three edges, and 938 shares all eight nodes and two opposite faces with 936") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
+TEST_CASE_FIXTURE(SphereKnot, "sphere flip: at doublet 976, 938 and 939 have the same three edges, and 938 shares all eight nodes and two opposite faces with 936") {
+  if (!ready) return;
   // Hex corners at node 976 outside the ball, with their three neighbours (the corner's
   // triangle in 976's link): 938's and 939's are the same triangle, 934's and 936's too, so
   // the link holds two pairs of corners on one node triple; no change of 938 and 939 at 976
@@ -280,9 +269,8 @@ TEST_CASE("sphere flip: at doublet 976, 938 and 939 have the same three edges, a
 // digons (the faces are the outside hexes'). Also measured: the 38 valid pillows among the 127
 // subsets of 937-943 and seven sets with 933-936 added (936 and 938, 936-939, ..., 936-943), each
 // followed by the knot search (resolve_wedges, default bounds): none resolves.
-TEST_CASE("sphere flip: every cavity of the ball and up to five outside hexes keeps a valence-2 node, and the small ones have no filling of up to three hexes with one new node") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
+TEST_CASE_FIXTURE(SphereKnot, "sphere flip: every cavity of the ball and up to five outside hexes keeps a valence-2 node, and the small ones have no filling of up to three hexes with one new node") {
+  if (!ready) return;
   std::set<uint32_t> ball;
   for (HexId h : s.hex_nodes.ids())
     if ((s.hex_flags[h] & kHexAlive) && (s.hex_flags[h] & kHexWedge)) ball.insert(h.idx() + 1);

@@ -20,26 +20,8 @@ using namespace stc::wedgetest;
 
 namespace {
 
-// The woven sphere, its wedges in ws, and the wedge 940; null (the test is skipped) without the
-// shared surfaces.
-const Wedge* sphere_w940(Stc& s, Vec<Wedge>& ws) {
-  if (!weave_sphere_coarse(s)) return nullptr;
-  Diag d;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  for (const Wedge& w : ws)
-    if (w.hex.idx() + 1 == 940) return &w;
-  FAIL("no wedge at hex 940");
-  return nullptr;
-}
-
 // What face of which wedge a link reaches (wedge_fixtures.h).
 std::string role(const Stc& s, const Vec<Wedge>& ws, Link l) { return wedge_role(s, ws, l); }
-
-const Wedge* wedge_at(const Vec<Wedge>& ws, uint32_t hex1) {
-  for (const Wedge& w : ws)
-    if (w.hex.idx() + 1 == hex1) return &w;
-  return nullptr;
-}
 
 std::string base_role(const Stc& s, const Vec<Wedge>& ws, const Wedge& w) {
   return role(s, ws, s.link[half_face(w.hex, w.base_face)]);
@@ -51,13 +33,9 @@ std::string side_role(const Stc& s, const Vec<Wedge>& ws, const Wedge& w, int k)
 
 }  // namespace
 
-TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse left unhandled") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
-  Diag d;
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: the four wedges, the faces they lie on, and the collapse left unhandled") {
+  if (!ready) return;
   REQUIRE(count_live_hexes(s) == 943);
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
   REQUIRE(ws.size() == 4);
   const Wedge *w940 = wedge_at(ws, 940), *w941 = wedge_at(ws, 941), *w942 = wedge_at(ws, 942),
               *w943 = wedge_at(ws, 943);
@@ -86,12 +64,6 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
   // time (a hex crossed by two base chords), which a hex of the core cannot hold.
   CHECK(base_role(s, ws, *w940) == "hex 941 side d");
   CHECK(side_role(s, ws, *w943, 2) == "hex 940 side d");
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
-  WedgeOptions o;
-  StepValidator v;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
   WedgeStep st;
   {
     WedgeOptions off = o;
@@ -126,17 +98,9 @@ TEST_CASE("sphere knot: the four wedges, the faces they lie on, and the collapse
   CHECK(v.steps == 0);
 }
 
-TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, and the same case comes back") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
-  Diag d;
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: a pillow separating 940 lets the other three collapse, and the same case comes back") {
+  if (!ready) return;
   REQUIRE(ws.size() == 4);
-  WedgeOptions o;
-  StepValidator v;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
   // A pillow around 941, 942 and 943 (the wedges stay inside it): none of them touches 940 now.
   const HexId set[3] = {HexId(940), HexId(941), HexId(942)};
   WedgeStep st;
@@ -171,7 +135,6 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
   const Wedge* nw = wedge_at(after, st.next.hex.idx() + 1);
   REQUIRE(nw);
   CHECK(base_role(s, after, *nw) == "hex 940 side b");
-  StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   CHECK(collapse_wedge(s, *nw, o, st, d) == Status::invalid_argument);
   CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 940") != std::string::npos,
@@ -179,16 +142,10 @@ TEST_CASE("sphere knot: a pillow separating 940 lets the other three collapse, a
   CHECK(snap.same_as(s));
 }
 
-TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and the same case comes back") {
-  Stc s;
-  Vec<Wedge> ws;
-  const Wedge* w940 = sphere_w940(s, ws);
-  if (!w940) return;
-  Diag d;
-  WedgeOptions o;
-  StepValidator v;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: driving 940 instead lets the other three collapse, and the same case comes back") {
+  if (!ready) return;
+  const Wedge* w940 = wedge_at(ws, 940);
+  REQUIRE(w940);
   // 940 has one way to be driven, which forms a degree-2 2-cell.
   DriveCandidates c;
   REQUIRE_OK(drive_candidates(s, *w940, c, d));
@@ -218,7 +175,6 @@ TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and t
   REQUIRE(after.size() == 2);
   const Wedge* driven = after[0].hex == st.next.hex ? &after[1] : &after[0];
   CHECK(base_role(s, after, *driven) == "hex 940 side b");
-  StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   CHECK(collapse_wedge(s, *driven, o, st, d) == Status::invalid_argument);
   CHECK_MESSAGE(std::string(d.message()).find("through the wedge hex 940") != std::string::npos,
@@ -226,16 +182,8 @@ TEST_CASE("sphere knot: driving 940 instead lets the other three collapse, and t
   CHECK(snap.same_as(s));
 }
 
-TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after the knot collapses") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
-  Diag d;
-  Vec<Wedge> ws;
-  REQUIRE_OK(find_wedges(s, ws, d));
-  WedgeOptions o;
-  StepValidator v;
-  o.on_step = &StepValidator::on_step;
-  o.user = &v;
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: the knot search runs out of paths, not of budget, after the knot collapses") {
+  if (!ready) return;
   WedgeStep st;
   // With folds the whole knot collapses into four wedges sharing one apex (its base diagonals
   // all merge into one node); two of their base chords go on into one hex.
@@ -245,7 +193,6 @@ TEST_CASE("sphere knot: the knot search runs out of paths, not of budget, after 
   REQUIRE_OK(find_wedges(s, four, d));
   REQUIRE(four.size() == 4);
   for (const Wedge& w : four) CHECK(w.apex == four[0].apex);
-  StcSnapshot snap;
   REQUIRE_OK(snap.save(s, d));
   // The search without the mesh-size bound: it stops before the budget (every path up to its
   // depth bound tried), with and without knot folds, and changes nothing.
@@ -298,12 +245,8 @@ struct ThroughWatch {
 
 }  // namespace
 
-TEST_CASE("sphere knot: the knot search goes on through wedges, every such state valid") {
-  Stc s;
-  if (!weave_sphere_coarse(s)) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: the knot search goes on through wedges, every such state valid") {
+  if (!ready) return;
   ThroughWatch t;
   ResolveOptions ro;
   ro.wedge.on_step = &ThroughWatch::on_step;
@@ -372,16 +315,11 @@ TEST_CASE("through: c3_F14_00009's kept closing resolves by collapses through we
   CHECK(woven.same_as(s));
 }
 
-TEST_CASE("sphere knot: with face folds the chain takes the whole knot in one step, and four wedges come back around one apex") {
-  Stc s;
-  Vec<Wedge> ws;
-  const Wedge* w940 = sphere_w940(s, ws);
-  if (!w940) return;
-  Diag d;
-  StcSnapshot snap;
-  REQUIRE_OK(snap.save(s, d));
+TEST_CASE_FIXTURE(SphereKnot, "sphere knot: with face folds the chain takes the whole knot in one step, and four wedges come back around one apex") {
+  if (!ready) return;
+  const Wedge* w940 = wedge_at(ws, 940);
+  REQUIRE(w940);
   ThroughWatch t;
-  WedgeOptions o;
   o.on_step = &ThroughWatch::on_step;
   o.user = &t;
   o.through_max = 8;

@@ -1,9 +1,12 @@
 // Shared pieces of the wedge tests (tests/test_wedge_*.cpp): REQUIRE_OK, the 4x4x4 box STC and
-// its hex and node numbering, the woven gmsh sphere_coarse and cube_coarse, the per-step validation, and the checks of a resolved state.
+// its hex and node numbering, the woven gmsh sphere_coarse and cube_coarse (woven once per process)
+// and the fixtures of their knots, the per-step validation, and the checks of a resolved state.
 // Header-only: only tests/test_*.cpp are compiled. Tests may use the standard library.
 #pragma once
 #include <doctest/doctest.h>
 
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,19 +40,39 @@ inline void build_box(Stc& s) {
   REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
 }
 
-// A gmsh surface (name without .obj) woven by the weave's first closing; false, with a message,
-// when the shared surfaces are absent.
-inline bool weave_gmsh(const char* name, Stc& s) {
+// A gmsh surface (name without .obj) woven by the weave's first closing, once per process: the
+// woven core is kept in a snapshot and each case restores it into its own Stc (restore rebuilds
+// the dual by build_wedge_dual, the weave's own last step, so the state is the woven one bit for
+// bit). A knot test weaves the same surface in most of its cases (1-3 s each in Release, some
+// 50x that under ASan). Null, with a message, when the shared surfaces are absent.
+inline const StcSnapshot* woven_gmsh(const char* name) {
+  static std::map<std::string, std::unique_ptr<StcSnapshot>> woven;
+  const auto it = woven.find(name);
+  if (it != woven.end()) return it->second.get();
   Mesh m;
   Diag d;
   const std::string path = std::string(STC_SHARED_DIR "/surfaces/gmsh/") + name + ".obj";
-  if (read_obj(path.c_str(), m, d) != Status::ok) {
+  std::unique_ptr<StcSnapshot> snap;
+  if (read_obj(path.c_str(), m, d) == Status::ok) {
+    Stc s;
+    WeaveOptions plain;
+    WeaveReport wr;
+    REQUIRE_OK(weave(m, plain, s, wr, d));
+    snap.reset(new StcSnapshot);
+    REQUIRE_OK(snap->save(s, d));
+  }
+  return (woven[name] = std::move(snap)).get();
+}
+
+// The woven gmsh surface (woven_gmsh) in s; false (the case is skipped) without the surfaces.
+inline bool weave_gmsh(const char* name, Stc& s) {
+  const StcSnapshot* w = woven_gmsh(name);
+  if (!w) {
     MESSAGE("skipped: ../shared/surfaces/gmsh is absent");
     return false;
   }
-  WeaveOptions plain;
-  WeaveReport wr;
-  REQUIRE_OK(weave(m, plain, s, wr, d));
+  Diag d;
+  REQUIRE_OK(w->restore(s, d));
   return true;
 }
 
@@ -114,6 +137,51 @@ inline geom::MeshCheckReport check_resolved(const Stc& s) {
   CHECK(r.euler == 1);
   return r;
 }
+
+// The wedge of ws at hex `hex1` (1-based), or null.
+inline const Wedge* wedge_at(const Vec<Wedge>& ws, uint32_t hex1) {
+  for (const Wedge& w : ws)
+    if (w.hex.idx() + 1 == hex1) return &w;
+  return nullptr;
+}
+
+// The start of a case on a woven gmsh knot (a doctest fixture): the woven STC s, its wedges ws
+// in hex order, the Diag d, snap saved from the woven state (for "nothing changed" and for
+// going back), and options o validating every step with v. ready is false without the shared
+// surfaces (the case then returns at once).
+struct WovenKnot {
+  Stc s;
+  Vec<Wedge> ws;
+  Diag d;
+  StcSnapshot snap;
+  StepValidator v;
+  WedgeOptions o;
+  bool ready = false;
+
+  explicit WovenKnot(const char* name) {
+    o.on_step = &StepValidator::on_step;
+    o.user = &v;
+    if (!weave_gmsh(name, s)) return;
+    REQUIRE_OK(find_wedges(s, ws, d));
+    REQUIRE_OK(snap.save(s, d));
+    ready = true;
+  }
+};
+
+// sphere_coarse's knot: 943 hexes, wedges 940-943 (test_wedge_sphere_*.cpp).
+struct SphereKnot : WovenKnot {
+  SphereKnot() : WovenKnot("sphere_coarse") {}
+};
+
+// cube_coarse's knot: 217 hexes, the four wedges 214-217 in that order (test_wedge_cube_knot.cpp).
+struct CubeKnot : WovenKnot {
+  CubeKnot() : WovenKnot("cube_coarse") {
+    if (!ready) return;
+    REQUIRE(count_live_hexes(s) == 217);
+    REQUIRE(ws.size() == 4);
+    for (uint32_t k = 0; k < 4; ++k) REQUIRE(ws[k].hex.idx() + 1 == 214 + k);
+  }
+};
 
 }  // namespace wedgetest
 }  // namespace stc
