@@ -301,17 +301,68 @@ static int progress_quiet(void* user, double fraction, size_t hexes) {
   return 0;
 }
 
-/* With --json, a failure after weaving (smoothing, the validator, writing, the final check)
- * still prints one JSON object, so that stdout is valid JSON whatever happens. */
-static int weave_failed_after(stc_context* ctx, int json, const char* in, const char* stage,
-                              stc_status s) {
-  if (json) {
-    printf("{\"surface\": ");
-    json_string(in);
-    printf(", \"status\": \"%s\", \"stage\": \"%s\", \"message\": ", stc_status_name(s), stage);
-    json_string(stc_errmsg(ctx));
-    printf("}\n");
+/* The weave's figures (wr up to its seconds) as JSON members, each after ", ". */
+static void json_weave_figures(const stc_weave_report* wr) {
+  printf(", \"volumes\": %zu, \"hexes\": %zu, \"nodes\": %zu, "
+         "\"chords\": %zu, \"open_chords\": %zu, \"blind_chords\": %zu, \"sheets\": %zu, "
+         "\"seams\": %zu, \"merges\": %zu, \"wedges_formed\": %zu, \"blind_created\": %zu, "
+         "\"steps\": %zu, \"searches\": %zu, \"weave_seconds\": %.6f",
+         wr->volumes, wr->hexes, wr->nodes, wr->chords, wr->open_chords, wr->blind_chords,
+         wr->sheets, wr->seams, wr->merges, wr->wedges_formed, wr->blind_created, wr->steps,
+         wr->searches, wr->seconds);
+}
+
+/* The resolution's counts: the first members of the "resolution" object. */
+static void json_resolution_counts(const stc_weave_report* wr) {
+  printf("\"wedges_collapsed\": %zu, \"wedges_driven\": %zu, "
+         "\"wedges_met\": %zu, \"loop_cases\": {\"split\": %zu, \"keep\": %zu, \"splice\": %zu}, "
+         "\"degree2_formed\": %zu, \"degree2_removed\": %zu, \"surface_quads_collapsed\": %zu, "
+         "\"surface_quads_opened\": %zu, \"input_quads_removed\": %zu, "
+         "\"boundary_quads_added\": %zu",
+         wr->wedges_collapsed, wr->wedges_driven, wr->wedges_met, wr->loop_cases[1],
+         wr->loop_cases[2], wr->loop_cases[3], wr->degree2_formed, wr->degree2_removed,
+         wr->surface_quads_collapsed, wr->surface_quads_opened, wr->surface_quads_removed,
+         wr->surface_quads_added);
+}
+
+/* The resolution's steps, its knot search and the wedges it left (1-based, as the message
+ * names them; none on success), as members after ", ". */
+static void json_resolution_more(const stc_weave_report* wr) {
+  printf(", \"steps\": %zu, \"drives_undone\": %zu, \"knot_searched\": %s, "
+         "\"knot_search_trials\": %zu, \"wedges_left\": %zu, \"wedges\": [",
+         wr->resolve_steps, wr->drives_undone, wr->knot_searched ? "true" : "false",
+         wr->knot_search_trials, wr->wedges_left);
+  for (size_t k = 0; k < wr->wedges_left && k < STC_WEAVE_REPORT_WEDGES; ++k)
+    printf("%s{\"hex\": %u, \"apex\": %u}", k ? ", " : "", wr->wedge_hex[k] + 1,
+           wr->wedge_apex[k] + 1);
+  printf("]");
+}
+
+/* With --json, a failure of stc_weave or after it (smoothing, the validator, writing, the final
+ * check) still prints one JSON object, so that stdout is valid JSON whatever happens: the stage
+ * that failed and the figures of what was done before (wr->stage says which stc_weave got to). */
+static void json_weave_failure(stc_context* ctx, const char* in, const char* stage, stc_status s,
+                               const stc_weave_report* wr) {
+  printf("{\"surface\": ");
+  json_string(in);
+  printf(", \"status\": \"%s\", \"stage\": \"%s\", \"message\": ", stc_status_name(s), stage);
+  json_string(stc_errmsg(ctx));
+  if (wr->stage == STC_STAGE_NOT_WOVEN) {
+    printf(", \"searches\": %zu, \"weave_seconds\": %.6f", wr->searches, wr->seconds);
+  } else {
+    json_weave_figures(wr);
+    printf(", \"resolution\": {");
+    json_resolution_counts(wr);
+    json_resolution_more(wr);
+    printf("}");
+    if (wr->stage >= STC_STAGE_RESOLVED) printf(", \"hexes_before_pillow\": %zu", wr->hexes_before_pillow);
   }
+  printf("}\n");
+}
+
+static int weave_failed_after(stc_context* ctx, int json, const char* in, const char* stage,
+                              stc_status s, const stc_weave_report* wr) {
+  if (json) json_weave_failure(ctx, in, stage, s, wr);
   return report(ctx, s, "weave");
 }
 
@@ -387,12 +438,12 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   wr.struct_size = sizeof wr;
   s = stc_weave(ctx, &wo, &wr);
   if (s != STC_OK) {
+    /* No output file is written: the JSON gives how far the weave got. */
     if (json) {
-      printf("{\"surface\": ");
-      json_string(in);
-      printf(", \"status\": \"%s\", \"message\": ", stc_status_name(s));
-      json_string(stc_errmsg(ctx));
-      printf("}\n");
+      const char* stage = wr.stage == STC_STAGE_NOT_WOVEN ? "weave"
+                          : wr.stage == STC_STAGE_WOVEN   ? "resolve"
+                                                          : "pillow";
+      json_weave_failure(ctx, in, stage, s, &wr);
     }
     return report_file(ctx, s, "weave", in);
   }
@@ -402,10 +453,10 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   const int smooth = !has_flag(argc, argv, "--no-smooth");
   if (smooth) {
     s = stc_smooth(ctx, NULL, &sr);
-    if (s != STC_OK) return weave_failed_after(ctx, json, in, "smooth", s);
+    if (s != STC_OK) return weave_failed_after(ctx, json, in, "smooth", s, &wr);
   }
   s = stc_check(ctx);
-  if (s != STC_OK) return weave_failed_after(ctx, json, in, "validate", s);
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "validate", s, &wr);
   stc_write_options o;
   memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
@@ -417,7 +468,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   o.weave_report = &wr; /* read during the call only */
   o.title = "stc weave";
   s = stc_write_exodus(ctx, out, &o);
-  if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s);
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s, &wr);
   /* The boundary the mesh must have: the input, or the surface as wedge resolution left it
    * (written with --surface-out, else to a temporary file beside the output). */
   const char* check_surface = in;
@@ -425,7 +476,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   tmp_surface[0] = 0;
   if (surface_out) {
     s = stc_write_boundary_obj(ctx, surface_out, o.overwrite);
-    if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s);
+    if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s, &wr);
   }
   if (wr.surface_changed) {
     if (surface_out) {
@@ -433,7 +484,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     } else {
       snprintf(tmp_surface, sizeof tmp_surface, "%s.surface.%ld.obj", out, (long)getpid());
       s = stc_write_boundary_obj(ctx, tmp_surface, 1);
-      if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s);
+      if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s, &wr);
       check_surface = tmp_surface;
     }
   }
@@ -442,34 +493,24 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   mc.struct_size = sizeof mc;
   s = stc_check_mesh_file(ctx, out, check_surface, &mc);
   if (tmp_surface[0]) remove(tmp_surface);
-  if (s != STC_OK) return weave_failed_after(ctx, json, in, "check", s);
+  if (s != STC_OK) return weave_failed_after(ctx, json, in, "check", s, &wr);
   if (json) {
     printf("{\"surface\": ");
     json_string(in);
     printf(", \"output\": ");
     json_string(out);
-    printf(", \"status\": \"STC_OK\", \"volumes\": %zu, \"hexes\": %zu, \"nodes\": %zu, "
-           "\"chords\": %zu, \"open_chords\": %zu, \"blind_chords\": %zu, \"sheets\": %zu, "
-           "\"seams\": %zu, \"merges\": %zu, \"wedges_formed\": %zu, \"blind_created\": %zu, "
-           "\"steps\": %zu, \"searches\": %zu, \"weave_seconds\": %.6f",
-           wr.volumes, wr.hexes, wr.nodes, wr.chords, wr.open_chords, wr.blind_chords,
-           wr.sheets, wr.seams, wr.merges, wr.wedges_formed, wr.blind_created, wr.steps,
-           wr.searches, wr.seconds);
+    printf(", \"status\": \"STC_OK\"");
+    json_weave_figures(&wr);
     /* The same figures as the file's "stc:" info records. */
     printf(", \"wedges_resolved\": %zu, \"degree2_removed\": %zu, \"surface_changed\": %s",
            wr.wedges_collapsed + wr.wedges_driven + wr.wedges_met, wr.degree2_removed,
            wr.surface_changed ? "true" : "false");
-    printf(", \"resolution\": {\"wedges_collapsed\": %zu, \"wedges_driven\": %zu, "
-           "\"wedges_met\": %zu, \"loop_cases\": {\"split\": %zu, \"keep\": %zu, \"splice\": %zu}, "
-           "\"degree2_formed\": %zu, \"degree2_removed\": %zu, \"surface_quads_collapsed\": %zu, "
-           "\"surface_quads_opened\": %zu, \"input_quads_removed\": %zu, "
-           "\"boundary_quads_added\": %zu, \"surface_out\": ",
-           wr.wedges_collapsed, wr.wedges_driven, wr.wedges_met, wr.loop_cases[1],
-           wr.loop_cases[2], wr.loop_cases[3], wr.degree2_formed, wr.degree2_removed,
-           wr.surface_quads_collapsed, wr.surface_quads_opened, wr.surface_quads_removed,
-           wr.surface_quads_added);
+    printf(", \"resolution\": {");
+    json_resolution_counts(&wr);
+    printf(", \"surface_out\": ");
     if (surface_out) json_string(surface_out);
     else printf("null");
+    json_resolution_more(&wr);
     printf("}");
     if (smooth)
       printf(", \"smooth\": {\"min_scaled_jacobian_before\": %.17g, \"inverted_before\": %zu, "

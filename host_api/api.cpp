@@ -1210,6 +1210,74 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   return made > 0 || st != Status::ok ? snap.restore(s, d) : Status::ok;
 }
 
+// The caller's report as far as stc_weave got (stc_weave_report.stage): r is zeroed but for
+// struct_size. done: the finished mesh and its STC (stage STC_STAGE_DONE), else null: the weave's
+// figures are then the woven STC's, and a failed resolution gives its pass's counts and the
+// wedges it names.
+void fill_weave_report(stc_weave_report& r, stc_weave_stage stage, const stc::WeaveReport& wr,
+                       const stc::ResolutionReport& rr, const PillowTrial& pt,
+                       const stc::Mesh* mesh, const stc::Stc* done) {
+  r.stage = stage;
+  r.searches = wr.searches;
+  r.seconds = wr.seconds;
+  if (stage == STC_STAGE_NOT_WOVEN) return;
+  r.volumes = wr.volumes;
+  r.hexes = done ? mesh->hexes.size() : wr.hexes;
+  r.nodes = done ? mesh->xyz.size() : wr.nodes;
+  r.chords = done ? done->dual.num_chords() : wr.chords;
+  r.sheets = done ? done->dual.num_sheets() : wr.sheets;
+  r.blind_chords = done ? done->dual.num_blind_chords() : wr.blind_chords;
+  r.open_chords = r.chords - r.blind_chords;
+  r.seams = wr.seams;
+  r.merges = wr.merges;
+  r.wedges_formed = wr.wedges;
+  r.blind_created = wr.blind_created;
+  r.steps = wr.steps;
+  // After a failed resolution its steps are undone: what its one-at-a-time pass had done.
+  const stc::ResolutionCounts& c = stage == STC_STAGE_WOVEN ? rr.pass : rr;
+  r.wedges_collapsed = c.collapsed;
+  r.wedges_driven = c.driven;
+  r.wedges_met = c.met;
+  for (int k = 0; k < 4; ++k) r.loop_cases[k] = c.cases[k];
+  r.surface_quads_collapsed = c.quads_collapsed;
+  r.surface_quads_opened = c.quads_opened;
+  r.surface_quads_removed = rr.quads_removed;
+  r.surface_quads_added = rr.quads_added;
+  r.resolve_steps = c.steps;
+  r.drives_undone = c.drives_undone;
+  r.knot_searched = rr.searched ? 1 : 0;
+  r.knot_search_trials = rr.search_trials;
+  r.wedges_left = rr.left.size();
+  for (size_t k = 0; k < rr.left.size() && k < STC_WEAVE_REPORT_WEDGES; ++k) {
+    r.wedge_hex[k] = rr.left[k].hex.idx();
+    r.wedge_apex[k] = rr.left[k].apex.idx();
+  }
+  if (stage == STC_STAGE_WOVEN) return;
+  r.degree2_formed = rr.degree2_found;
+  r.degree2_removed = rr.degree2_removed;
+  r.surface_changed = rr.changes.empty() ? 0 : 1;
+  r.hexes_before_pillow = pt.pillow.hexes_before;
+  if (stage == STC_STAGE_RESOLVED) return;
+  r.pillow_layers = pt.pillow.layers;
+  r.boundary_bad_hexes = pt.shape.fixed_bad;
+  r.trial_inverted = pt.inverted_without;
+  r.trial_min_scaled_jacobian = pt.min_without;
+  for (int k = 0; k < 4; ++k) {
+    r.trial_inverted_pillowed[k] = pt.inverted_with[k];
+    r.trial_min_scaled_jacobian_pillowed[k] = pt.min_with[k];
+  }
+  r.trial_seconds = pt.seconds;
+}
+
+// Copies r into the caller's report, up to its struct_size.
+void give_weave_report(stc_weave_report* report, const stc_weave_report& r) {
+  if (!report) return;
+  const size_t size = report->struct_size < sizeof r ? report->struct_size : sizeof r;
+  const size_t caller = report->struct_size;
+  memcpy(report, &r, size);
+  report->struct_size = caller;
+}
+
 }  // namespace
 
 stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_weave_report* report) {
@@ -1222,14 +1290,18 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   // Callers built against 0.1 end before `resolve`: they get the defaults of the newer fields.
   const size_t options_v1 = offsetof(stc_weave_options, resolve);
   const size_t report_v1 = offsetof(stc_weave_report, wedges_collapsed);
+  if (report && report->struct_size < report_v1)
+    return fail(ctx, Status::invalid_argument, "stc_weave_report.struct_size is too small");
+  // From here on every return fills the report as far as the call got (zero: not woven).
+  stc_weave_report out;
+  memset(&out, 0, sizeof out);
+  give_weave_report(report, out);
   if (options) {
     if (options->struct_size < options_v1)
       return fail(ctx, Status::invalid_argument, "stc_weave_options.struct_size is too small");
     memcpy(&o, options, options->struct_size < sizeof o ? options->struct_size : sizeof o);
     o.struct_size = sizeof o;
   }
-  if (report && report->struct_size < report_v1)
-    return fail(ctx, Status::invalid_argument, "stc_weave_report.struct_size is too small");
   if (!has_mesh(ctx) || ctx->mesh->quads.empty())
     return fail(ctx, Status::no_mesh, "no quad surface loaded: load one with stc_load_surface or stc_read_mesh");
   if (o.max_seconds < 0) return fail(ctx, Status::invalid_argument, "max_seconds must be >= 0");
@@ -1266,21 +1338,26 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   stc::WeaveReport wr(ctx->alloc);
   stc::ResolutionReport rr(ctx->alloc);
   Status st = (woven && m) ? Status::ok : ctx->diag.fail(Status::out_of_memory, "out of memory");
+  stc_weave_stage stage = STC_STAGE_NOT_WOVEN;
   if (st == Status::ok) st = stc::weave(*ctx->mesh, wo, *woven, wr, ctx->diag);
   if (st == Status::cancelled && bridge.timed_out)
     st = ctx->diag.fail(Status::limit_exceeded, "time limit of %g s reached after %zu hexes",
                         o.max_seconds, wr.hexes);
+  if (st == Status::ok) stage = STC_STAGE_WOVEN;
   if (st == Status::ok && wr.wedges > 0) {
     if (o.resolve == STC_RESOLVE_NONE) {
-      st = ctx->diag.fail(Status::unsupported,
-                          "weaving formed %zu wedges and stc_weave_options.resolve is "
-                          "STC_RESOLVE_NONE: a mesh with wedges is not a hex mesh",
-                          wr.wedges);
+      // The wedges left are all of them (the report lists them).
+      st = stc::find_wedges(*woven, rr.left, ctx->diag);
+      if (st == Status::ok)
+        st = ctx->diag.fail(Status::unsupported,
+                            "weaving formed %zu wedges and stc_weave_options.resolve is "
+                            "STC_RESOLVE_NONE: a mesh with wedges is not a hex mesh",
+                            wr.wedges);
     } else {
       st = stc::resolve_wedges(*woven, ro, rr, ctx->diag);
-      if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }
   }
+  if (st == Status::ok) stage = STC_STAGE_RESOLVED;
   // The boundary pillow (stc_weave.h says when), on the resolved STC before it becomes a mesh.
   PillowTrial pt;
   SmoothMemo* memo = nullptr;  // the trial's smoothing of the state kept, for stc_smooth
@@ -1291,10 +1368,11 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
                          o.boundary_pillow == STC_PILLOW_ALWAYS, bridge.deadline, *m, pt, memo,
                          ctx->alloc, ctx->diag);
-    if (st == Status::ok) wr.hexes = pt.pillow.hexes_after;
   }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);
   if (st != Status::ok) {
+    fill_weave_report(out, stage, wr, rr, pt, nullptr, nullptr);
+    give_weave_report(report, out);
     destroy(ctx->alloc, woven);
     destroy(ctx->alloc, m);
     destroy(ctx->alloc, memo);
@@ -1309,48 +1387,8 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   adopt(ctx, m, woven);
   ctx->input_surface = input;
   ctx->smooth_memo = memo;
-  if (report) {
-    const size_t size = report->struct_size < sizeof *report ? report->struct_size : sizeof *report;
-    stc_weave_report r;
-    memset(&r, 0, sizeof r);
-    r.struct_size = report->struct_size;
-    r.volumes = wr.volumes;
-    r.hexes = ctx->mesh->hexes.size();
-    r.nodes = ctx->mesh->xyz.size();
-    r.chords = ctx->dual->dual.num_chords();
-    r.sheets = ctx->dual->dual.num_sheets();
-    r.blind_chords = ctx->dual->dual.num_blind_chords();
-    r.open_chords = r.chords - r.blind_chords;
-    r.seams = wr.seams;
-    r.merges = wr.merges;
-    r.wedges_formed = wr.wedges;
-    r.blind_created = wr.blind_created;
-    r.steps = wr.steps;
-    r.searches = wr.searches;
-    r.seconds = wr.seconds;
-    r.wedges_collapsed = rr.collapsed;
-    r.wedges_driven = rr.driven;
-    r.wedges_met = rr.met;
-    for (int k = 0; k < 4; ++k) r.loop_cases[k] = rr.cases[k];
-    r.degree2_formed = rr.degree2_found;
-    r.degree2_removed = rr.degree2_removed;
-    r.surface_quads_collapsed = rr.quads_collapsed;
-    r.surface_quads_opened = rr.quads_opened;
-    r.surface_quads_removed = rr.quads_removed;
-    r.surface_quads_added = rr.quads_added;
-    r.surface_changed = rr.changes.empty() ? 0 : 1;
-    r.hexes_before_pillow = pt.pillow.hexes_before;
-    r.pillow_layers = pt.pillow.layers;
-    r.boundary_bad_hexes = pt.shape.fixed_bad;
-    r.trial_inverted = pt.inverted_without;
-    r.trial_min_scaled_jacobian = pt.min_without;
-    for (int k = 0; k < 4; ++k) {
-      r.trial_inverted_pillowed[k] = pt.inverted_with[k];
-      r.trial_min_scaled_jacobian_pillowed[k] = pt.min_with[k];
-    }
-    r.trial_seconds = pt.seconds;
-    memcpy(report, &r, size);
-  }
+  fill_weave_report(out, STC_STAGE_DONE, wr, rr, pt, ctx->mesh, ctx->dual);
+  give_weave_report(report, out);
   return finish(ctx, Status::ok);
 }
 

@@ -10,10 +10,17 @@ if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/.
     COMMAND sh -c "mkdir -p cli-weave && \"$1\" weave \"$2\" -o cli-weave/p.exo --force --json --surface-out cli-weave/p_surface.obj > cli-weave/p.json && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_OK\" and d[\"wedges_formed\"]>0 and r[\"wedges_driven\"]+r[\"wedges_collapsed\"]+r[\"wedges_met\"]==d[\"wedges_formed\"] and d[\"surface_changed\"] is True and d[\"checked_against\"]==\"modified surface\" and d[\"mesh_valid\"], d' cli-weave/p.json && /usr/bin/python3 \"$3\" cli-weave/p.exo cli-weave/p_surface.obj"
             cli_weave_json_wedges $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj
             ${PROJECT_SOURCE_DIR}/../shared/tools/hexcheck.py)
-  # --preserve-surface on the same surface: refused (exit 1 or 2), naming the wedges, no file.
+  # --preserve-surface on the same surface: refused (exit 1 or 2), naming the wedges, no file;
+  # the JSON gives the stage that failed, the woven STC's figures, what the resolution had done
+  # (both wedges driven, the surface changed: refused) and the wedges the message names.
   add_test(NAME cli_weave_preserve_surface
-    COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/keep.exo && if \"$1\" weave \"$2\" -o cli-weave/keep.exo --preserve-surface 2> cli-weave/keep.err; then exit 1; fi; grep -q 'surface must be preserved' cli-weave/keep.err && grep -q 'hex ' cli-weave/keep.err && test ! -e cli-weave/keep.exo"
+    COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/keep.exo && if \"$1\" weave \"$2\" -o cli-weave/keep.exo --preserve-surface --json > cli-weave/keep.json 2> cli-weave/keep.err; then exit 1; fi; grep -q 'surface must be preserved' cli-weave/keep.err && grep -q 'hex ' cli-weave/keep.err && test ! -e cli-weave/keep.exo && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_ERROR_UNSUPPORTED\" and d[\"stage\"]==\"resolve\" and d[\"hexes\"]==3 and d[\"chords\"]==6 and d[\"wedges_formed\"]==2 and r[\"wedges_driven\"]==2 and r[\"surface_quads_opened\"]==2 and r[\"input_quads_removed\"]==4 and r[\"boundary_quads_added\"]==6 and r[\"knot_searched\"] and r[\"knot_search_trials\"]==2000 and r[\"wedges_left\"]==2 and all(\"hex %d (apex node %d)\" % (w[\"hex\"], w[\"apex\"]) in d[\"message\"] for w in r[\"wedges\"]) and len(r[\"wedges\"])==2, d' cli-weave/keep.json"
             cli_weave_preserve_surface $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
+  # --resolve none: the weave's figures and the two wedges it left (1-based, as messages number
+  # them), no file.
+  add_test(NAME cli_weave_json_failure
+    COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/none.exo && if \"$1\" weave \"$2\" -o cli-weave/none.exo --resolve none --json > cli-weave/none.json 2> cli-weave/none.err; then exit 1; fi; test ! -e cli-weave/none.exo && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_ERROR_UNSUPPORTED\" and d[\"stage\"]==\"resolve\" and d[\"hexes\"]==3 and d[\"nodes\"]==12 and d[\"sheets\"]==2 and d[\"wedges_formed\"]==2 and d[\"steps\"]==6 and r[\"wedges_collapsed\"]+r[\"wedges_driven\"]+r[\"wedges_met\"]==0 and not r[\"knot_searched\"] and r[\"wedges\"]==[{\"hex\": 2, \"apex\": 10}, {\"hex\": 3, \"apex\": 2}], d' cli-weave/none.json"
+            cli_weave_json_failure $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
 endif()
 # The fuzz targets' committed corpora (seeds and crash regressions, fuzz/corpus/*) replayed by a
 # plain main() in the ordinary suite: under ASan/UBSan in CI's sanitizer build.

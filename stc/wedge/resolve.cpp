@@ -265,6 +265,7 @@ Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
                first_wedge.hex.idx() + 1, first_wedge.apex.idx() + 1,
                resolve_strategy_name(o.strategy), ws.size());
       r.failed = first_wedge;
+      if (!r.left.copy_from(ws)) return d.fail(Status::out_of_memory, "out of memory listing the wedges left");
       return first_failure;
     }
     STC_TRY(find_wedges(s, ws, d));
@@ -688,6 +689,8 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   r.searched = false;
   r.changes.clear();
   r.failed = Wedge{};
+  r.pass = ResolutionCounts{};
+  r.left.clear();
   if (!s.dual_valid) STC_TRY(build_wedge_dual(s, d));
   StcSnapshot original(s.alloc());
   STC_TRY(original.save(s, d));
@@ -721,6 +724,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
 
   // One wedge at a time first (its results are kept as they were before the knot search).
   Status st = resolve_in_turn(s, o, wo, r, d);
+  r.pass = static_cast<const ResolutionCounts&>(r);
   bool surface_refused = false;  // resolved, but changing a surface that must be preserved
   // Surface-preserving mode: the changed sites of that resolution undone in pairs
   // (restore.cpp); when no restoring path is found s stays as the pass left it.
@@ -770,7 +774,10 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       STC_TRY(restore_original());
       return ss;
     }
-    if (found) return Status::ok;
+    if (found) {
+      r.left.clear();
+      return Status::ok;
+    }
     STC_TRY(restore_original());
     if (!surface_refused && ks.surface_refused()) {
       // One at a time did not resolve the wedges, but a knot search path did, changing the
@@ -793,6 +800,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     STC_TRY(find_wedges(s, orig, d));
     char names[400];
     name_wedges(orig, names, sizeof names);
+    if (!r.left.copy_from(orig)) return d.fail(Status::out_of_memory, "out of memory listing the wedges");
     return d.fail(Status::unsupported,
                   "the surface must be preserved, but resolving the %zu wedges changes it (%u "
                   "input quads removed, %u added; no surface-preserving resolution was found, %u "

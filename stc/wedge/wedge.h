@@ -520,7 +520,7 @@ struct ResolutionCounts {
 };
 
 struct ResolutionReport : ResolutionCounts {
-  explicit ResolutionReport(Alloc& a = default_alloc()) : changes(a) {}
+  explicit ResolutionReport(Alloc& a = default_alloc()) : changes(a), left(a) {}
   uint32_t wedges = 0;           // wedges present at the start
   uint32_t degree2_found = 0, degree2_removed = 0, pillows = 0;
   // The boundary against the input quads (as node sets): input quads no longer on it
@@ -533,6 +533,13 @@ struct ResolutionReport : ResolutionCounts {
   uint32_t search_trials = 0;    // steps the knot search tried
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
+  // What the one-at-a-time pass had done when it ended (on failure its steps are undone, and the
+  // counts above are the knot search's when it ran): the figures a caller reports as done so far.
+  ResolutionCounts pass;
+  // On failure, the wedges the message names: those left when the pass stopped, in hex order,
+  // the first the one whose failure it reports (ids of that state, as the message gives them);
+  // when a preserved surface refused a resolution, the wedges of s. Empty on success.
+  Vec<Wedge> left;
 };
 
 // Resolves every wedge of s (find_wedges, in hex order, one at a time), then removes degree-2

@@ -66,6 +66,28 @@ typedef struct stc_weave_options {
                               makes */
 } stc_weave_options;
 
+/* How far an stc_weave call got (stc_weave_report.stage): which fields of the report hold
+ * figures after a failure. */
+typedef enum stc_weave_stage {
+  STC_STAGE_NOT_WOVEN = 0, /* failed before the STC was complete (options, the surface checks,
+                              weaving, the time limit, a cancel): only searches and seconds */
+  STC_STAGE_WOVEN = 1,     /* woven, then the wedge resolution failed (or was not allowed, with
+                              STC_RESOLVE_NONE): the weave's figures, those of the woven STC with
+                              its wedges (volumes .. seconds), and the resolution's so far */
+  STC_STAGE_RESOLVED = 2,  /* woven and resolved, then the boundary pillow or the mesh failed: as
+                              STC_STAGE_WOVEN, with the resolution's final figures and
+                              hexes_before_pillow (the hexes after the resolution) */
+  STC_STAGE_DONE = 3       /* success: every field, of the finished mesh */
+} stc_weave_stage;
+
+/* The size of stc_weave_report's wedge lists (wedge_hex, wedge_apex). */
+#define STC_WEAVE_REPORT_WEDGES 8
+
+/* What stc_weave did. The report is the caller's (stc keeps no pointer to it and puts none in
+ * it: every field is a value) and is written up to its struct_size, on success and on every
+ * failure after that struct_size was checked; fields a stage did not reach are zero. On success
+ * hexes .. sheets are those of the finished mesh; after a failure they are the woven STC's
+ * (stage says which figures there are). */
 typedef struct stc_weave_report {
   size_t struct_size;      /* sizeof(stc_weave_report), set by the caller */
   size_t volumes;          /* closed surface components, each woven on its own */
@@ -78,7 +100,9 @@ typedef struct stc_weave_report {
   size_t steps;            /* weaving operations applied */
   size_t searches;         /* stuck fronts handed to the look-ahead search */
   double seconds;
-  /* Added in 0.2 (wedge resolution); a caller whose struct_size ends before them gets none. */
+  /* Added in 0.2 (wedge resolution); a caller whose struct_size ends before them gets none.
+   * After a failure in the resolution these count what its one-at-a-time pass had done when it
+   * stopped (its steps were undone: the context keeps its surface). */
   size_t wedges_collapsed;  /* wedges resolved by collapsing along the base chord */
   size_t wedges_driven;     /* wedges resolved by driving (opening the blade edges) */
   size_t wedges_met;        /* wedges resolved by meeting another wedge inside */
@@ -104,6 +128,23 @@ typedef struct stc_weave_report {
   size_t trial_inverted, trial_inverted_pillowed[4];
   double trial_min_scaled_jacobian, trial_min_scaled_jacobian_pillowed[4];
   double trial_seconds;
+  /* Added after 0.2 (the report of a failure); a caller whose struct_size ends before them gets
+   * none. */
+  int stage;                  /* an stc_weave_stage: how far the call got */
+  size_t resolve_steps;       /* collapse and drive steps of the resolution's one-at-a-time
+                                 pass (after a failure: when it stopped) */
+  size_t drives_undone;       /* stuck drives it undid before collapsing */
+  int knot_searched;          /* 1 when the pass failed and the knot search over single moves
+                                 of any wedge ran */
+  size_t knot_search_trials;  /* steps that search tried */
+  /* After a failure in the resolution: the wedges its message names, hex and apex node as
+   * 0-based ids of the state it describes (the message gives them 1-based): the wedges left
+   * when the pass stopped, the first the one whose failure the message gives; all of them when
+   * a preserved surface refused the resolution or STC_RESOLVE_NONE left them. wedges_left
+   * counts them all, the lists hold the first STC_WEAVE_REPORT_WEDGES. 0 on success. */
+  size_t wedges_left;
+  uint32_t wedge_hex[STC_WEAVE_REPORT_WEDGES];
+  uint32_t wedge_apex[STC_WEAVE_REPORT_WEDGES];
 } stc_weave_report;
 
 /* Weaves the current mesh's quads (loaded by stc_load_surface or stc_read_mesh) into a complete
@@ -111,7 +152,8 @@ typedef struct stc_weave_report {
  * nodes follow) with its STC, and *report (optional) is filled. Surface errors: open or
  * non-manifold surfaces, inconsistent or inward orientation, duplicate or degenerate quads,
  * an odd quad count (STC_ERROR_ODD_QUAD_COUNT), nested shells (STC_ERROR_UNSUPPORTED); weaving
- * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current.
+ * errors: STC_ERROR_WEAVE_FAILED naming the stuck front. On failure the surface stays current,
+ * and *report says how far the call got (stage) with the figures up to there.
  * Unless options->resolve is STC_RESOLVE_NONE, every closing of a volume that forms wedges is
  * first resolved on a copy, and the weave keeps searching (within budgets that count work, not
  * time) while the wedges do not resolve (a small volume is searched once more from a layer of

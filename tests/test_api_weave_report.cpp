@@ -1,0 +1,207 @@
+// stc_weave's report on failure, through the C API: filled as far as the call got (its stage),
+// the woven STC's figures and the resolution's counts so far, the wedges its message names; and
+// written only up to the caller's struct_size.
+#include <doctest/doctest.h>
+
+#include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "stc/stc.h"
+
+namespace {
+
+// A context holding the surface at path; null (the case is skipped) when the file is absent.
+stc_context* load(const std::string& path) {
+  FILE* probe = fopen(path.c_str(), "r");
+  if (!probe) {
+    MESSAGE("skipped: " << path << " is absent");
+    return nullptr;
+  }
+  fclose(probe);
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE(stc_read_mesh(ctx, path.c_str(), STC_FORMAT_AUTO) == STC_OK);
+  return ctx;
+}
+
+// A report whose every byte but struct_size is 0xab, so that what stc_weave writes shows.
+stc_weave_report dirty_report(size_t struct_size = sizeof(stc_weave_report)) {
+  stc_weave_report r;
+  memset(&r, 0xab, sizeof r);
+  r.struct_size = struct_size;
+  return r;
+}
+
+stc_weave_options options() {
+  stc_weave_options o;
+  memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  o.allow_wedges = 1;
+  return o;
+}
+
+// The context still holds the quad surface (no hex mesh): nodes and quads as loaded.
+void check_surface_kept(stc_context* ctx, size_t nodes, size_t quads) {
+  stc_mesh_info info;
+  memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  REQUIRE(stc_get_mesh_info(ctx, &info) == STC_OK);
+  CHECK(info.hexes == 0);
+  CHECK(info.nodes == nodes);
+  CHECK(info.quads == quads);
+}
+
+// Each listed wedge is named in the message as "hex H (apex node A" (1-based), or, for a stuck
+// wedge, "at hex H (apex node A".
+void check_named(stc_context* ctx, const stc_weave_report& r, size_t listed) {
+  const std::string msg = stc_errmsg(ctx);
+  for (size_t k = 0; k < listed; ++k) {
+    const std::string name = "hex " + std::to_string(r.wedge_hex[k] + 1) + " (apex node " +
+                             std::to_string(r.wedge_apex[k] + 1);
+    CAPTURE(name);
+    CHECK(msg.find(name) != std::string::npos);
+  }
+}
+
+// The woven STC's figures a report must give (the weave's, before any resolution).
+struct Woven {
+  size_t hexes, nodes, chords, blind_chords, sheets, seams, merges, wedges, blind_created, steps;
+};
+
+void check_woven(const stc_weave_report& r, const Woven& w) {
+  CHECK(r.stage == STC_STAGE_WOVEN);
+  CHECK(r.volumes == 1);
+  CHECK(r.hexes == w.hexes);
+  CHECK(r.nodes == w.nodes);
+  CHECK(r.chords == w.chords);
+  CHECK(r.blind_chords == w.blind_chords);
+  CHECK(r.open_chords == w.chords - w.blind_chords);
+  CHECK(r.sheets == w.sheets);
+  CHECK(r.seams == w.seams);
+  CHECK(r.merges == w.merges);
+  CHECK(r.wedges_formed == w.wedges);
+  CHECK(r.blind_created == w.blind_created);
+  CHECK(r.steps == w.steps);
+  CHECK(r.seconds > 0);
+}
+
+}  // namespace
+
+TEST_CASE("weave report: a failure before the weave or in it is STC_STAGE_NOT_WOVEN, with only searches and seconds") {
+  stc_context* ctx = load(STC_SOURCE_DIR "/examples/data/box_3x3x3.obj");
+  if (!ctx) return;
+  // Bad options: refused after the report's struct_size is checked, so the report is zeroed.
+  stc_weave_options bad = options();
+  bad.resolve = 9;
+  stc_weave_report r = dirty_report();
+  CHECK(stc_weave(ctx, &bad, &r) == STC_ERROR_INVALID_ARGUMENT);
+  stc_weave_report zero;
+  memset(&zero, 0, sizeof zero);
+  zero.struct_size = sizeof zero;
+  CHECK(memcmp(&r, &zero, sizeof r) == 0);
+  CHECK(r.stage == STC_STAGE_NOT_WOVEN);
+  // A report too small for any version is refused untouched.
+  stc_weave_report tiny = dirty_report(offsetof(stc_weave_report, wedges_collapsed) - 1);
+  const stc_weave_report tiny0 = tiny;
+  CHECK(stc_weave(ctx, nullptr, &tiny) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(memcmp(&tiny, &tiny0, sizeof tiny) == 0);
+  // The weave stopped at 5 operations (the 3x3x3 box takes 28).
+  stc_weave_options few = options();
+  few.max_steps = 5;
+  r = dirty_report();
+  const stc_status s = stc_weave(ctx, &few, &r);
+  MESSAGE(std::string(stc_status_name(s)) << ": " << std::string(stc_errmsg(ctx)));
+  CHECK(s == STC_ERROR_WEAVE_FAILED);
+  CHECK(r.stage == STC_STAGE_NOT_WOVEN);
+  CHECK(r.seconds >= 0);
+  CHECK(r.seconds < 60);
+  CHECK(r.hexes == 0);
+  CHECK(r.chords == 0);
+  CHECK(r.wedges_formed == 0);
+  CHECK(r.wedges_left == 0);
+  CHECK(r.knot_searched == 0);
+  check_surface_kept(ctx, 56, 54);
+  // The same context then weaves the box (28 operations, 27 hexes): stage done.
+  r = dirty_report();
+  REQUIRE(stc_weave(ctx, nullptr, &r) == STC_OK);
+  CHECK(r.stage == STC_STAGE_DONE);
+  CHECK(r.hexes == 27);
+  CHECK(r.steps == 28);
+  CHECK(r.wedges_left == 0);
+  CHECK(r.wedge_hex[0] == 0);  // zeroed, not left as the caller's bytes
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave report: STC_RESOLVE_NONE is STC_STAGE_WOVEN, with the woven figures and every wedge listed") {
+  stc_context* ctx = load(STC_SHARED_DIR "/surfaces/plantri/c3_F10_00001.obj");
+  if (!ctx) return;
+  stc_weave_options o = options();
+  o.resolve = STC_RESOLVE_NONE;
+  stc_weave_report r = dirty_report();
+  CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_UNSUPPORTED);
+  CHECK(std::string(stc_errmsg(ctx)).find("weaving formed 2 wedges") != std::string::npos);
+  // The woven STC: 3 hexes (two of them wedges), 12 nodes, 6 chords on 2 sheets.
+  check_woven(r, Woven{3, 12, 6, 0, 2, 3, 0, 2, 0, 6});
+  // Nothing resolved; both wedges left: hexes 2 and 3, apexes 10 and 2 (1-based).
+  CHECK(r.wedges_collapsed + r.wedges_driven + r.wedges_met == 0);
+  CHECK(r.resolve_steps == 0);
+  CHECK(r.knot_searched == 0);
+  CHECK(r.wedges_left == 2);
+  CHECK(r.wedge_hex[0] == 1);
+  CHECK(r.wedge_apex[0] == 9);
+  CHECK(r.wedge_hex[1] == 2);
+  CHECK(r.wedge_apex[1] == 1);
+  CHECK(r.wedge_hex[2] == 0);
+  // Past the resolution: zero.
+  CHECK(r.hexes_before_pillow == 0);
+  CHECK(r.pillow_layers == 0);
+  CHECK(r.surface_changed == 0);
+  check_surface_kept(ctx, 12, 10);
+  // A caller built before the failure fields (struct_size ends at stage) gets the rest up to
+  // there, and its bytes beyond are not written.
+  stc_weave_report old = dirty_report(offsetof(stc_weave_report, stage));
+  CHECK(stc_weave(ctx, &o, &old) == STC_ERROR_UNSUPPORTED);
+  CHECK(old.hexes == 3);
+  CHECK(old.wedges_formed == 2);
+  const unsigned char* tail = reinterpret_cast<const unsigned char*>(&old) + offsetof(stc_weave_report, stage);
+  size_t untouched = 0;
+  for (size_t k = 0; k < sizeof old - offsetof(stc_weave_report, stage); ++k) untouched += tail[k] == 0xab;
+  CHECK(untouched == sizeof old - offsetof(stc_weave_report, stage));
+  stc_context_destroy(ctx);
+}
+
+#ifdef NDEBUG
+// Release only: the weave and its knot search take 3 s of CPU here, minutes under ASan. (A
+// preserved surface refused, the pass's counts then nonzero, is cli_weave_preserve_surface's.)
+// The user's case: `stc weave cube_coarse.obj` ends STC_ERROR_WEDGE_STUCK (its knot of four
+// wedges, test_wedge_cube_knot.cpp).
+TEST_CASE("weave report: cube_coarse's stuck knot is STC_STAGE_WOVEN, with the weave's figures, the knot search and the four wedges") {
+  stc_context* ctx = load(STC_SHARED_DIR "/surfaces/gmsh/cube_coarse.obj");
+  if (!ctx) return;
+  stc_weave_report r = dirty_report();
+  CHECK(stc_weave(ctx, nullptr, &r) == STC_ERROR_WEDGE_STUCK);
+  const std::string msg = stc_errmsg(ctx);
+  CHECK(msg.find("(no knot search path resolves in 921 trials)") != std::string::npos);
+  // 217 hexes, 202 nodes, 77 chords (3 blind) on one sheet, 4 wedges, 300 operations.
+  check_woven(r, Woven{217, 202, 77, 3, 1, 37, 46, 4, 35, 300});
+  // None resolved one at a time (4 stuck drives undone, each collapse refused), then the knot
+  // search's 921 trials (search_work / hexes).
+  CHECK(r.wedges_collapsed + r.wedges_driven + r.wedges_met == 0);
+  CHECK(r.drives_undone == 4);
+  CHECK(r.knot_searched == 1);
+  CHECK(r.knot_search_trials == 921);
+  // Hexes 214-217 with apexes 194, 139, 189, 194; the first is the one the message names.
+  CHECK(r.wedges_left == 4);
+  const uint32_t hex[4] = {213, 214, 215, 216}, apex[4] = {193, 138, 188, 193};
+  for (int k = 0; k < 4; ++k) {
+    CAPTURE(k);
+    CHECK(r.wedge_hex[k] == hex[k]);
+    CHECK(r.wedge_apex[k] == apex[k]);
+  }
+  check_named(ctx, r, 1);
+  check_surface_kept(ctx, 146, 144);
+  stc_context_destroy(ctx);
+}
+#endif
