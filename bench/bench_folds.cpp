@@ -22,6 +22,16 @@ void print_count(const char* name, const FoldCount& c) {
          c.apex_nodes, c.apex_surface, c.duplicate_hexes, c.max_node_hexes);
 }
 
+// The message as a JSON string field (quotes and backslashes escaped, control bytes dropped).
+void print_message(const char* m) {
+  printf(", \"message\": \"");
+  for (; *m; ++m) {
+    if (*m == '"' || *m == '\\') putchar('\\');
+    if (static_cast<unsigned char>(*m) >= 0x20) putchar(*m);
+  }
+  putchar('"');
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,8 +81,10 @@ int main(int argc, char** argv) {
       Status rs = Status::ok;
       ResolutionReport rr;
       if (wr.wedges) rs = resolve_wedges(s, ro, rr, d);
-      printf(", \"resolve\": \"%s\", \"surface_changed\": %d", status_name(rs),
-             rs == Status::ok && !rr.changes.empty());
+      printf(", \"resolve\": \"%s\", \"surface_changed\": %d, \"invalid_steps_undone\": %u, "
+             "\"invalid_finishes\": %u", status_name(rs), rs == Status::ok && !rr.changes.empty(),
+             rr.invalid_steps_undone, rr.invalid_finishes);
+      if (rs != Status::ok) print_message(d.message());
       if (rs == Status::ok) {
         FoldCount res;
         if (count_stc_folds(s, m.xyz.size(), res, nullptr, 0, d) != Status::ok) return 1;

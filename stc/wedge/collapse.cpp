@@ -85,6 +85,62 @@ bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, Quad
   return merge_conflict_in(s, u, v, ex, 4, exq, 2, msg, cap);
 }
 
+// Whether merging u into v would join two mesh edges x-u and x-v of live hexes (but ex) for a
+// node x not in allowed: each edge has its own ring of faces, which the merge does not glue,
+// so the node pair would be on two 2-cells (check_wedge_state's 'two-cell-distinct'). allowed
+// are the nodes whose edges to u and v lie on the faces the step glues to each other. The first
+// such pair is described in msg. Only running out of memory fails.
+Status merge_joins_edges(const Stc& s, NodeId u, NodeId v, const HexId* ex, size_t nex,
+                         const NodeId* allowed, size_t nallowed, bool* joins, char* msg,
+                         size_t cap, Diag& d) {
+  *joins = false;
+  Vec<uint64_t> nu(s.alloc()), nv(s.alloc());  // (neighbour << 32 | hex)
+  for (HexId h : s.hex_nodes.ids()) {
+    bool skip = !alive(s, h);
+    for (size_t i = 0; i < nex && !skip; ++i) skip = h == ex[i];
+    if (skip) continue;
+    const Hex8& hx = s.hex_nodes[h];
+    if (!hex_has(hx, u) && !hex_has(hx, v)) continue;
+    for (int e = 0; e < hex::kEdges; ++e) {
+      const NodeId a = hx.n[hex::kEdgeCorners[e][0]], b = hx.n[hex::kEdgeCorners[e][1]];
+      if (a == b) continue;  // a wedge's degenerate edge
+      for (int k = 0; k < 2; ++k) {
+        const NodeId p = k ? b : a, x = k ? a : b;
+        if (p != u && p != v) continue;
+        const uint64_t key = uint64_t(x.idx()) << 32 | h.idx();
+        if (!(p == u ? nu : nv).push_back(key))
+          return d.fail(Status::out_of_memory, "out of memory listing edges at a merge");
+      }
+    }
+  }
+  std::sort(nu.begin(), nu.end());
+  std::sort(nv.begin(), nv.end());
+  size_t i = 0, j = 0;
+  while (i < nu.size() && j < nv.size()) {
+    const uint32_t xu = uint32_t(nu[i] >> 32), xv = uint32_t(nv[j] >> 32);
+    if (xu < xv) {
+      ++i;
+    } else if (xv < xu) {
+      ++j;
+    } else {
+      bool ok = xu == u.idx() || xu == v.idx();
+      for (size_t k = 0; k < nallowed && !ok; ++k) ok = allowed[k].idx() == xu;
+      if (!ok) {
+        snprintf(msg, cap,
+                 "merging nodes %u and %u would join the mesh edges %u-%u (hex %u) and %u-%u "
+                 "(hex %u) into one edge on two 2-cells",
+                 u.idx() + 1, v.idx() + 1, xu + 1, u.idx() + 1, uint32_t(nu[i]) + 1, xu + 1,
+                 v.idx() + 1, uint32_t(nv[j]) + 1);
+        *joins = true;
+        return Status::ok;
+      }
+      ++i;
+      ++j;
+    }
+  }
+  return Status::ok;
+}
+
 // Glues what lies across two side faces of a hex being removed: two half-faces get linked to
 // each other, a half-face takes over a surface quad. Fails (without changing anything) for two
 // quads, an open link, or a hex glued to itself.
@@ -713,8 +769,11 @@ Status finish_wedge_step(Stc& s, const StcSnapshot& before, const WedgeOptions& 
     d.prefix("%s (step %u) undone: ", wedge_op_name(step.op), step.index + 1);
     const Status failed = d.code() != Status::ok ? d.code() : st;
     Diag scratch;
-    if (before.restore(s, scratch) != Status::ok)
+    if (before.restore(s, scratch) != Status::ok) {
+      // Not undone: the caller must not take s for the state before the step.
       d.prefix("(and restoring failed: %s) ", scratch.message());
+      return d.fail(Status::out_of_memory, "%s", Diag(d).message());
+    }
     return failed;
   }
   const DualIndex& D = s.dual;
@@ -1219,6 +1278,20 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
         !(o.through_fold_faces && merge_only_folds(s, P.keep[k], P.drop[k], news, size_t(nnew))))
       st = d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
     if (st != Status::ok) break;
+    {
+      // Edges at the two nodes to a node of no gone hex lie on no glued face (the gone hexes
+      // are dead now: their nodes, and the names earlier merges kept, are let through).
+      NodeId allowed[8 * (kMaxThrough + 1) + kMaxThrough + 1];
+      size_t nallowed = 0;
+      for (int i = 0; i < P.ngone; ++i)
+        for (int c = 0; c < 8; ++c) allowed[nallowed++] = s.hex_nodes[P.gone[i]].n[c];
+      for (int j = 0; j < k; ++j) allowed[nallowed++] = P.keep[j];
+      bool joins = false;
+      st = merge_joins_edges(s, P.keep[k], P.drop[k], nullptr, 0, allowed, nallowed, &joins, why,
+                             sizeof why, d);
+      if (st == Status::ok && joins) st = d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
+      if (st != Status::ok) break;
+    }
     s.node_xyz[P.keep[k]] = merged_position(s, surf0, P.keep[k], P.drop[k]);
     merge_nodes(s, P.keep[k], P.drop[k]);
     surf0[P.keep[k].idx()] = surf0[P.keep[k].idx()] | surf0[P.drop[k].idx()];
@@ -1333,6 +1406,27 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
   if (merge_conflict(s, y0, y2, wh, prev, qy, why, sizeof why) ||
       (crossed && merge_conflict(s, y1, y3, wh, prev, qy, why, sizeof why)))
     return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
+  {
+    // The step glues side a to b and c to d: of the edges at y0 and y2, only those to y1, y3 and
+    // the apex lie on glued faces. Meeting a wedge, the nodes of both hexes are let through (the
+    // validator judges what else that step glues).
+    NodeId allowed[3 + 16] = {y1, y3, w.apex};
+    size_t nallowed = 3;
+    const HexId ex[2] = {wh, prev};
+    if (meet)
+      for (int k = 0; k < 8; ++k) {
+        allowed[nallowed++] = hx.n[k];
+        allowed[nallowed++] = s.hex_nodes[prev].n[k];
+      }
+    for (int k = 0; k < (crossed ? 2 : 1); ++k) {
+      bool joins = false;
+      STC_TRY(merge_joins_edges(s, k ? y1 : y0, k ? y3 : y2, ex, meet ? 2 : 1, allowed,
+                                nallowed, &joins, why, sizeof why, d));
+      if (joins)
+        return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1,
+                      why);
+    }
+  }
   Vec<uint8_t> surf(s.alloc());
   STC_TRY(surface_node_mask(s, surf, d));
   for (int k = 0; k < (crossed ? 2 : 1); ++k) {
@@ -1835,6 +1929,27 @@ Status collapse_wedge_knot(Stc& s, const Wedge* ws, size_t n, const WedgeOptions
   // face, merged): that face collapses as collapse_face collapses one, and the hex (and the hex
   // across, or the surface quad) becomes a wedge.
   if (st == Status::ok && o.fold_knot_faces) st = fold_merged_faces(s, &made, step, d);
+  // Without folds, a hex whose corners the merges join is refused here, naming it, rather than
+  // by the validator ('hex-corners-distinct') after the step (a wedge keeps its one apex pair).
+  for (HexId h : s.hex_nodes.ids()) {
+    if (st != Status::ok || o.fold_knot_faces) break;
+    if (!alive(s, h)) continue;
+    const Hex8& hx = s.hex_nodes[h];
+    int pairs = 0, ci = 0, cj = 0;
+    for (int i = 0; i < 8; ++i)
+      for (int j = i + 1; j < 8; ++j)
+        if (hx.n[i] == hx.n[j]) {
+          if (pairs++ == int((s.hex_flags[h] & kHexWedge) != 0)) {
+            ci = i;
+            cj = j;
+          }
+        }
+    if (pairs > int((s.hex_flags[h] & kHexWedge) != 0))
+      st = d.fail(Status::invalid_argument,
+                  "collapse_wedge_knot: the merges of the base diagonals join corners %d and %d "
+                  "of hex %u (node %u): a face of it would fold (fold_knot_faces is off)",
+                  ci + 1, cj + 1, h.idx() + 1, hx.n[ci].idx() + 1);
+  }
   // Merges that fold a whole star of faces around one node move no wedge on: the collapse of
   // a knot must not leave more wedges than it removes.
   if (st == Status::ok && size_t(made) > n)

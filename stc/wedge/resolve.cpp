@@ -113,7 +113,9 @@ Status resolve_one(Stc& s, const Wedge& w, const ResolveOptions& o, const WedgeO
           r.hexes_delta += rr.hexes_delta;
           return Status::ok;
         }
-        // The steps already taken stay after a failed drive: undo them.
+        // A drive step the validator refused was undone by the step itself; the steps before
+        // it stay after a failed drive: undo them.
+        if (st == Status::invalid_stc) ++r.invalid_steps_undone;
         Diag scratch;
         if (before.restore(s, scratch) != Status::ok)
           return d.fail(Status::out_of_memory, "%s", scratch.message());
@@ -130,6 +132,7 @@ Status resolve_one(Stc& s, const Wedge& w, const ResolveOptions& o, const WedgeO
   const uint32_t wedges0 = count_wedge_hexes(s);
   const Status st = collapse_to_surface(s, w, wo, rr, d);
   if (st != Status::ok) {
+    if (st == Status::invalid_stc) ++r.invalid_steps_undone;
     r.failed = w;
     Diag scratch;
     if (before.restore(s, scratch) != Status::ok) return d.fail(Status::out_of_memory, "%s", scratch.message());
@@ -168,7 +171,9 @@ Status finish_resolution(Stc& s, const Context& cx, ResolutionReport& r, Diag& d
     r.degree2_found = before.two_cells;
     if (before.two_cells || before.face_digons > before.surface_digons) {
       uint32_t found = 0;
-      STC_TRY(remove_degree2(s, *cx.wo, &found, &r.pillows, d));
+      const Status st = remove_degree2(s, *cx.wo, &found, &r.pillows, d);
+      if (st == Status::invalid_stc) ++r.invalid_steps_undone;  // a pillow refused, undone
+      if (st != Status::ok) return st;
     }
     Degree2Count after;
     STC_TRY(count_degree2(s, after, d));
@@ -217,7 +222,10 @@ Status finish_resolution(Stc& s, const Context& cx, ResolutionReport& r, Diag& d
   }
   STC_TRY(compact_stc(s, d));
   const Status st = check_stc(s, o.remove_degree2 ? uint32_t(kCheckStrict) : 0u, d);
-  if (st != Status::ok) d.prefix("after wedge resolution: ");
+  if (st != Status::ok) {
+    if (st == Status::invalid_stc) ++r.invalid_finishes;
+    d.prefix("after wedge resolution: ");
+  }
   return st;
 }
 
@@ -258,7 +266,9 @@ Status resolve_in_turn(Stc& s, const ResolveOptions& o, const WedgeOptions& wo,
       // A refused move (invalid_argument: the collapse would glue a hex to itself or pinch the
       // surface) is a way that is closed, not a bad argument: with no way left for any wedge,
       // the resolution is stuck.
-      if (first_failure == Status::invalid_argument) first_failure = Status::wedge_stuck;
+      // A step the validator refused (invalid_stc, undone) is a refused move as well.
+      if (first_failure == Status::invalid_argument || first_failure == Status::invalid_stc)
+        first_failure = Status::wedge_stuck;
       d.fail(first_failure, "%s", first_diag.message());
       d.prefix("resolving the wedge at hex %u (apex node %u, %s; none of the %zu wedges left "
                "resolves): ",
@@ -606,6 +616,7 @@ class KnotSearch {
         Move m;
         m.kind = MoveKind::pillow_surface;
         st = apply(m, 0, step, scratch);
+        if (st == Status::invalid_stc) ++r_.invalid_steps_undone;
         if (st == Status::ok) {
           ++r_.pillows_before;
           why.clear();
@@ -639,6 +650,7 @@ class KnotSearch {
       Diag why;
       const Status st = apply(m, depth, step, why);
       if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      if (st == Status::invalid_stc) ++r_.invalid_steps_undone;
       if (st != Status::ok) continue;  // refused or undone: nothing changed
       const bool pillow = m.kind == MoveKind::pillow_hex || m.kind == MoveKind::pillow_surface;
       if (pillow) {
@@ -685,6 +697,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   r.hexes_delta = 0;
   r.surface_nodes_restored = r.surface_nodes_placed = 0;
   r.search_trials = r.pillows_before = 0;
+  r.invalid_steps_undone = r.invalid_finishes = 0;
   r.searched = false;
   r.changes.clear();
   r.failed = Wedge{};
@@ -800,8 +813,12 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
                   orig.size(), removed, added, r.search_trials, restore_note, names);
   }
   // A move refused inside (invalid_argument: a collapse that would glue a hex to itself, an
-  // edge that cannot be opened) is a way that is closed, not a bad argument of this call.
-  const Status code = first.code() == Status::invalid_argument ? Status::wedge_stuck : first.code();
+  // edge that cannot be opened) is a way that is closed, not a bad argument of this call; so is
+  // a step or a finished resolution the validator refused (invalid_stc: undone, s is as it was):
+  // the input was valid, only this way of resolving it is not.
+  const Status code =
+      first.code() == Status::invalid_argument || first.code() == Status::invalid_stc
+          ? Status::wedge_stuck : first.code();
   d.fail(code, "%s", first.message());
   if (r.searched)
     d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);

@@ -261,8 +261,10 @@ Status collapse_face(Stc& s, HalfFaceId side, uint32_t diagonal, const WedgeOpti
 // node, else the node under blade_end[0], is kept) and both wedges go the same way: the shared
 // face shrinks to one edge, no surface quad is removed, and face digons may be left around
 // that edge (resolve_wedges pillows them). Refused (nothing changed) when two surface quads
-// would be glued, a hex would be glued to itself, another hex would lose a node, or either
-// merged diagonal joins two surface nodes; unsupported when the two wedges are also glued
+// would be glued, a hex would be glued to itself, another hex would lose a node, either
+// merged diagonal joins two surface nodes, or the two merged nodes are both joined by mesh
+// edges to a third node off the glued faces (the two edges, each with its own ring of faces,
+// would become one mesh edge on two 2-cells); unsupported when the two wedges are also glued
 // across a side face, or when the previous hex is a wedge whose base chord is another (this base
 // face is its side face) and going on through it (WedgeOptions::collapse_through_wedges) is off
 // or not handled: a face it would open lies on a wedge's z face, on a wedge beyond
@@ -529,6 +531,12 @@ struct ResolutionReport : ResolutionCounts {
   // Nodes of the changed boundary put back on the input surface (place_surface_nodes): input
   // nodes the operations had moved, restored exactly; other boundary nodes, projected.
   uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
+  // Steps the validator refused (a primitive's invalid_stc: the step undone, the next choice
+  // tried), over the whole call, the knot search's undone paths included; and resolutions whose
+  // end state (no wedge left) the final strict check refused (undone likewise). Neither is an
+  // error of the call: when no valid way is found it fails wedge_stuck, never invalid_stc.
+  uint32_t invalid_steps_undone = 0;
+  uint32_t invalid_finishes = 0;
   bool searched = false;         // one at a time failed and the knot search ran
   uint32_t search_trials = 0;    // steps the knot search tried
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
@@ -538,7 +546,9 @@ struct ResolutionReport : ResolutionCounts {
 // Resolves every wedge of s (find_wedges, in hex order, one at a time), then removes degree-2
 // 2-cells and interior face digons, compacts s (ids renumbered) and checks it strictly. When
 // that fails, the knot search (o.search_trials) starts again from s as it was. On failure s is
-// as it was, and the message is that of the one-at-a-time pass.
+// as it was, and the message is that of the one-at-a-time pass. A step the validator refuses is
+// undone and the next choice tried (r.invalid_steps_undone); a valid input never gets
+// invalid_stc: a resolution that finds no valid way fails wedge_stuck (or unsupported).
 Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag& d);
 
 // ---- Coarsening and refining a completed mesh (refine_coarsen.cpp) ------------------------------
