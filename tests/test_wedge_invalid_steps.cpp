@@ -1,7 +1,8 @@
 // Resolution steps the validator would refuse: on cube_coarse woven with
 // WeaveOptions::avoid_folds = 1, a wedge's collapse would merge two nodes both joined to a third
 // (one mesh edge on two 2-cells). collapse_wedge refuses it up front, and resolve_wedges, every
-// step validated, ends wedge_stuck with the STC as it was, never invalid_stc.
+// step validated, ends wedge_stuck with the STC as it was, never invalid_stc; on an STC that is
+// invalid already, every step is refused, undone and counted, and the call says so.
 #include <doctest/doctest.h>
 
 #include <string>
@@ -150,7 +151,7 @@ TEST_CASE("invalid steps: resolve_wedges on cube_coarse (avoid_folds 1) ends wed
   // Before: invalid_stc ("collapse_wedge (step 1) undone: invariant 'two-cell-distinct'
   // broken: the mesh edge 78-86 is on two 2-cells"). Now the first wedge's collapse is refused
   // up front, and so are the knot search's two knot collapses that the validator refused
-  // ('hex-corners-distinct': hex 268 with node 60 at corners 3 and 8): no step is left for the
+  // ('hex-corners-distinct': hex 268 has node 60 at two corners): no step is left for the
   // validator to refuse.
   CHECK_MESSAGE(st == Status::wedge_stuck, d.message());
   CHECK_MESSAGE(contains(d.message(), "resolving the wedge at hex 286"), d.message());
@@ -164,4 +165,41 @@ TEST_CASE("invalid steps: resolve_wedges on cube_coarse (avoid_folds 1) ends wed
   for (const std::string& e : v.errors) FAIL_CHECK(e);
   CHECK(snap.same_as(s));
   CHECK(check_wedge_state(s, d) == Status::ok);
+}
+
+TEST_CASE("invalid steps: on an STC that is invalid already, every step is refused and undone, "
+          "and the call names the invariant") {
+  // One wedge (the top quad of hex (1,1,3) of the 4x4x4 box collapsed), then a face between
+  // hexes (3,3,0) and (3,3,1) opened: their chord ends inside at no wedge.
+  Stc s;
+  build_box(s);
+  Diag d;
+  WedgeOptions o;
+  WedgeStep st;
+  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
+  REQUIRE(count_wedge_hexes(s) == 1);
+  const HalfFaceId up = half_face(HexId(box_hex(3, 3, 0)), 5);
+  REQUIRE(s.link[up].is_half_face());
+  REQUIRE(hex_of(s.link[up].half_face()).idx() == box_hex(3, 3, 1));
+  s.link[s.link[up].half_face()] = Link::open();
+  s.link[up] = Link::open();
+  REQUIRE_OK(build_wedge_dual(s, d));
+  CHECK(check_wedge_state(s, d) == Status::invalid_stc);
+  StcSnapshot snap;
+  REQUIRE_OK(snap.save(s, d));
+  ResolveOptions ro;
+  StepValidator v;
+  ro.wedge.on_step = &StepValidator::on_step;
+  ro.wedge.user = &v;
+  ResolutionReport r;
+  CHECK(resolve_wedges(s, ro, r, d) == Status::invalid_stc);
+  CHECK_MESSAGE(contains(d.message(), "the STC given to the wedge resolution is invalid"), d.message());
+  CHECK_MESSAGE(contains(d.message(), "hex 16 face 6 (z+) is open"), d.message());
+  // One at a time: three drive directions twice (then with doublets) and the collapse; then the
+  // knot search's 24 trials: each refused by the validator and undone.
+  CHECK(r.invalid_steps_undone == 31);
+  CHECK(r.search_trials == 24);
+  CHECK(r.invalid_finishes == 0);
+  CHECK(v.steps == 0);  // no step passed the validator
+  CHECK(snap.same_as(s));
 }

@@ -88,7 +88,9 @@ struct WeaveOptions {
   // Measured (first closing, folds not of one hex): cube_coarse 217 hexes, 4 wedges, 132 folds
   // -> 1: 289, 4, 179 / 2: 218, 12, 130; sphere_coarse 943, 4, 185 -> 1: 431, 12, 216 / 2:
   // over 300 s. No level resolved a gmsh weave: the refused placements are made by the
-  // searches or others like them (most folds come from hex placements, not from glues).
+  // searches or others like them (most folds come from hex placements, not from glues). With 1,
+  // resolve_wedges on either first closing ends wedge_stuck (it ended invalid_stc before
+  // collapse_wedge refused merges that join two mesh edges: test_wedge_invalid_steps.cpp).
   uint8_t avoid_folds = 0;
   // Check the front's structure (and the partial STC) after every operation: for tests.
   bool validate_each_step = false;

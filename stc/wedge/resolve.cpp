@@ -819,6 +819,16 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   const Status code =
       first.code() == Status::invalid_argument || first.code() == Status::invalid_stc
           ? Status::wedge_stuck : first.code();
+  // Unless the STC given was invalid already (every validated step then fails): that is the
+  // one invalid_stc of this call, naming the invariant. Checked on failure only (s is as given).
+  if (o.wedge.validate && (r.invalid_steps_undone || r.invalid_finishes)) {
+    Diag why;
+    const Status v = check_wedge_state(s, why);
+    if (v == Status::out_of_memory) return d.fail(v, "%s", why.message());
+    if (v != Status::ok)
+      return d.fail(Status::invalid_stc, "the STC given to the wedge resolution is invalid: %s",
+                    why.message());
+  }
   d.fail(code, "%s", first.message());
   if (r.searched)
     d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);
