@@ -765,7 +765,8 @@ TEST_CASE("cube knot: a surface collapse whose wedge is collapsed on into a hex 
   CHECK(failed == 5);
   int edge2 = 0, pinch = 0;
   for (const std::string& x : why) {
-    edge2 += x.find("invariant 'two-cell-distinct' broken") != std::string::npos;
+    // collapse_wedge refuses them up front (the validator named 'two-cell-distinct' before).
+    edge2 += x.find("into one edge on two 2-cells") != std::string::npos;
     pinch += x.find(" also holds nodes ") != std::string::npos;
   }
   CHECK(edge2 == 3);

@@ -15,6 +15,15 @@ using namespace stc::wedgetest;
 
 namespace {
 
+bool contains(const char* text, const char* part) { return std::string(text).find(part) != std::string::npos; }
+
+}  // namespace
+
+// Release only for the cube: its weave (about 18 s of CPU in Release) would take many minutes in
+// the ASan Debug suite. The box case below runs in both.
+#ifdef NDEBUG
+namespace {
+
 // The closing `stc weave` would keep with avoid_folds = 1: every closing tested with the
 // resolution (none resolves, so the first is kept). Woven once for the whole file (about 18 s
 // of CPU in Release). False when ../shared is absent.
@@ -44,8 +53,6 @@ const Woven& cube_avoid_folds() {
   w.message = d.message();
   return w;
 }
-
-bool contains(const char* text, const char* part) { return std::string(text).find(part) != std::string::npos; }
 
 // Whether a live hex has a mesh edge a-b.
 bool hex_has_edge(const Stc& s, HexId h, uint32_t a, uint32_t b) {
@@ -166,6 +173,8 @@ TEST_CASE("invalid steps: resolve_wedges on cube_coarse (avoid_folds 1) ends wed
   CHECK(snap.same_as(s));
   CHECK(check_wedge_state(s, d) == Status::ok);
 }
+
+#endif  // NDEBUG
 
 TEST_CASE("invalid steps: on an STC that is invalid already, every step is refused and undone, "
           "and the call names the invariant") {

@@ -1271,6 +1271,8 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
   }
   for (int i = 0; i < P.ngone; ++i) kill_hex(s, P.gone[i]);
   Status st = Status::ok;
+  char joined[200] = "";
+  bool joined_any = false;
   for (int k = 0; k < P.nmerge && st == Status::ok; ++k) {
     // The first merge was checked before; the later ones on the names after those before.
     if (k > 0 && merge_conflict_in(s, P.keep[k], P.drop[k], news, size_t(nnew), quads, size_t(nq),
@@ -1278,19 +1280,23 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
         !(o.through_fold_faces && merge_only_folds(s, P.keep[k], P.drop[k], news, size_t(nnew))))
       st = d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
     if (st != Status::ok) break;
-    {
+    if (!o.through_fold_faces) {
       // Edges at the two nodes to a node of no gone hex lie on no glued face (the gone hexes
-      // are dead now: their nodes, and the names earlier merges kept, are let through).
+      // are dead now: their nodes, and the names earlier merges kept, are let through). With
+      // through_fold_faces a face holding both edges folds (its edges become blade edges): the
+      // validator judges that.
       NodeId allowed[8 * (kMaxThrough + 1) + kMaxThrough + 1];
       size_t nallowed = 0;
       for (int i = 0; i < P.ngone; ++i)
         for (int c = 0; c < 8; ++c) allowed[nallowed++] = s.hex_nodes[P.gone[i]].n[c];
       for (int j = 0; j < k; ++j) allowed[nallowed++] = P.keep[j];
+      // The first such merge is refused after the checks below (theirs take precedence).
       bool joins = false;
-      st = merge_joins_edges(s, P.keep[k], P.drop[k], nullptr, 0, allowed, nallowed, &joins, why,
-                             sizeof why, d);
-      if (st == Status::ok && joins) st = d.fail(Status::invalid_argument, "%s: %s", P.pre, why);
+      char later[200];
+      st = merge_joins_edges(s, P.keep[k], P.drop[k], nullptr, 0, allowed, nallowed, &joins,
+                             joined_any ? later : joined, sizeof joined, d);
       if (st != Status::ok) break;
+      joined_any = joined_any || joins;
     }
     s.node_xyz[P.keep[k]] = merged_position(s, surf0, P.keep[k], P.drop[k]);
     merge_nodes(s, P.keep[k], P.drop[k]);
@@ -1318,6 +1324,8 @@ Status collapse_through_wedge(Stc& s, const Wedge& w, const Wedge& pw, uint32_t 
       st = d.fail(Status::invalid_argument, "%s: the %d wedges would leave %d (faces folded by the "
                   "merges)", P.pre, P.ngone, made);
   }
+  if (st == Status::ok && joined_any)
+    st = d.fail(Status::invalid_argument, "%s: %s", P.pre, joined);
   if (st != Status::ok) {
     Diag scratch;
     (void)snap.restore(s, scratch);
@@ -1406,6 +1414,23 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
   if (merge_conflict(s, y0, y2, wh, prev, qy, why, sizeof why) ||
       (crossed && merge_conflict(s, y1, y3, wh, prev, qy, why, sizeof why)))
     return d.fail(Status::invalid_argument, "collapse_wedge at hex %u: %s", wh.idx() + 1, why);
+  Vec<uint8_t> surf(s.alloc());
+  STC_TRY(surface_node_mask(s, surf, d));
+  for (int k = 0; k < (crossed ? 2 : 1); ++k) {
+    const NodeId u = k ? y1 : y0, v = k ? y3 : y2;
+    if (!qy.valid() && surf[u.idx()] && surf[v.idx()])
+      return d.fail(Status::invalid_argument,
+                    "collapse_wedge at hex %u: the base face joins surface nodes %u and %u "
+                    "diagonally: merging them would pinch the surface",
+                    wh.idx() + 1, u.idx() + 1, v.idx() + 1);
+  }
+  begin_step(step, WedgeOp::collapse_wedge);
+  step.hex = wh;
+  step.node_a = y0;
+  step.node_b = y2;
+  step.quad = qy;
+  if (qy.valid())
+    STC_TRY(check_surface_collapse(s, qy, y0, o, "collapse_wedge", wh, -1, &step, d));
   {
     // The step glues side a to b and c to d: of the edges at y0 and y2, only those to y1, y3 and
     // the apex lie on glued faces. Meeting a wedge, the nodes of both hexes are let through (the
@@ -1427,23 +1452,6 @@ Status collapse_wedge(Stc& s, const Wedge& w0, const WedgeOptions& o, WedgeStep&
                       why);
     }
   }
-  Vec<uint8_t> surf(s.alloc());
-  STC_TRY(surface_node_mask(s, surf, d));
-  for (int k = 0; k < (crossed ? 2 : 1); ++k) {
-    const NodeId u = k ? y1 : y0, v = k ? y3 : y2;
-    if (!qy.valid() && surf[u.idx()] && surf[v.idx()])
-      return d.fail(Status::invalid_argument,
-                    "collapse_wedge at hex %u: the base face joins surface nodes %u and %u "
-                    "diagonally: merging them would pinch the surface",
-                    wh.idx() + 1, u.idx() + 1, v.idx() + 1);
-  }
-  begin_step(step, WedgeOp::collapse_wedge);
-  step.hex = wh;
-  step.node_a = y0;
-  step.node_b = y2;
-  step.quad = qy;
-  if (qy.valid())
-    STC_TRY(check_surface_collapse(s, qy, y0, o, "collapse_wedge", wh, -1, &step, d));
   StcSnapshot snap(s.alloc());
   STC_TRY(snap.save(s, d));
   // Side faces sharing a blade edge are merged: A joins B and C joins D (Figure 11).
