@@ -85,7 +85,7 @@ bool merge_conflict(const Stc& s, NodeId u, NodeId v, HexId ex1, HexId ex2, Quad
   return merge_conflict_in(s, u, v, ex, 4, exq, 2, msg, cap);
 }
 
-// Whether merging u into v would join two mesh edges x-u and x-v of live hexes (but ex) for a
+// Whether merging u and v would join two mesh edges x-u and x-v of live hexes (but ex) for a
 // node x not in allowed: each edge has its own ring of faces, which the merge does not glue,
 // so the node pair would be on two 2-cells (check_wedge_state's 'two-cell-distinct'). allowed
 // are the nodes whose edges to u and v lie on the faces the step glues to each other. The first
