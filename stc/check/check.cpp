@@ -690,6 +690,13 @@ Status check_chords(const Stc& s, uint32_t flags, Diag& d) {
     if (n == 0) return broken(d, "chord-steps", "chord %u has no centroid", c + 1);
     SheetId sa = D.chord_sheet_a[cid], sb = D.chord_sheet_b[cid];
     for (uint32_t i = 0; i < n; ++i) {
+      if (i + 8 < n && st[i + 8].hex.idx() < nh) {  // a chord's hexes lie far apart: fetch ahead
+        const uint32_t h8 = st[i + 8].hex.idx();
+        __builtin_prefetch(D.hex_chord.data() + size_t(h8) * 3);
+        __builtin_prefetch(D.hex_sheet.data() + size_t(h8) * 3);
+        __builtin_prefetch(s.link.data() + size_t(h8) * 6);
+        __builtin_prefetch(s.hex_flags.data() + h8);
+      }
       const uint32_t h = st[i].hex.idx(), f = st[i].enter_face;
       if (!st[i].hex.valid() || h >= nh || f > 5 || !alive(s, h))
         return broken(d, "chord-steps", "step %u of chord %u is not a live hex side", i + 1, c + 1);

@@ -254,6 +254,25 @@ Status two_cells(Stc& s, Vec<uint8_t>& rot, bool have_rot, Vec<uint8_t>& firsts,
 // along its other two axes), which are therefore pieces of one sheet. So sheets are a
 // union-find over 2 pieces per chord, one union per slot (hex_sheet holds piece ids until the
 // pieces are labelled).
+//
+// A chord walk is a chain of dependent loads (each link names the next hex), a cache miss per
+// step on a large mesh. So the chords are first found by a union-find over the slots, in hex
+// order (independent loads), which numbers them and sizes their rows as the walks in hex order
+// did; then kLanes chords are walked at once, a step of each in turn, each step prefetching
+// what the lane's next one reads, so that the misses of the lanes overlap. The sheet unions
+// keep the smaller piece as the root: the sheets come out the same in any order of the walks.
+constexpr uint32_t kLanes = 16;
+
+struct ChordLane {
+  uint32_t c;             // the chord walked
+  uint32_t ch, enter;     // current hex and the face the chord enters it through
+  uint32_t sh, senter;    // the first step (the end a, or the chord's first slot if blind)
+  uint32_t side[2], side0, root[2];
+  uint32_t n, guard;      // steps written; steps walked back
+  Link end_a;
+  bool back, blind;
+};
+
 Status chords_and_sheets(Stc& s, const uint8_t* rt, const uint8_t* firsts, Diag& d) {
   DualIndex& D = s.dual;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
@@ -272,106 +291,204 @@ Status chords_and_sheets(Stc& s, const uint8_t* rt, const uint8_t* firsts, Diag&
     }
   uint32_t slots = 0;
   for (uint32_t h = 0; h < nh; ++h) slots += alive(s, h) ? 3 : 0;
-  Vec<uint32_t> piece(s.alloc());  // union-find parent of each chord side (2c, 2c+1)
   if (!D.hex_chord.assign(size_t(nh) * 3, ChordId::invalid()) ||
       !D.hex_sheet.assign(size_t(nh) * 3, SheetId::invalid()) || !D.chord_steps.begin_rows() ||
       !D.chord_steps.items.resize(slots) || !D.quad_chord.assign(nq, ChordId::invalid()))
     return d.fail(Status::out_of_memory, "out of memory building the chords of %u hexes", nh);
   ChordId* hc = D.hex_chord.data();
   SheetId* hs = D.hex_sheet.data();
-  ChordStep* steps = D.chord_steps.items.data();  // each slot is one step: written in place
-  uint32_t num_steps = 0;
   const Link* link = s.link.data();
-  uint32_t nc = 0;
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    for (uint32_t a = 0; a < 3; ++a) {
-      if (hc[h * 3 + a].valid()) continue;
-      // Back to the start: the hex the chord enters from a non-hex link, or h itself if closed.
-      uint32_t sh = h, senter = 2 * a;
-      Link end_a = Link::open();
-      bool blind = false;
-      for (uint32_t guard = 0;; ++guard) {
-        const Link l = link[sh * 6 + senter];
-        if (!l.is_half_face()) {
-          end_a = l;
-          break;
-        }
-        const uint32_t o = l.half_face().idx();
-        sh = o / 6;
-        senter = (o % 6) ^ 1u;
-        if ((sh == h && senter == 2 * a) || guard > slots) {
-          blind = true;
-          sh = h;
-          senter = 2 * a;
-          break;
-        }
-      }
-      if (nc >= 0x7fffffffu) return d.fail(Status::limit_exceeded, "too many chords");
-      const ChordId c(nc++);
-      if (!piece.push_back(2 * c.idx()) || !piece.push_back(2 * c.idx() + 1))
-        return d.fail(Status::out_of_memory, "out of memory building the sheets");
-      uint8_t flags = blind ? uint8_t(kChordBlind) : uint8_t(0);
-      Link end_b = Link::open();
-      uint32_t ch = sh, enter = senter;
-      const uint32_t ax0 = senter >> 1;
-      const uint32_t side0 = (ax0 + 1) % 3;
-      uint32_t side[2] = {side0, (ax0 + 2) % 3};
-      uint32_t* pp = piece.data();
-      uint32_t root[2] = {2 * c.idx(), 2 * c.idx() + 1};  // current roots of the two sides
-      for (;;) {
-        ChordId& slot = hc[ch * 3 + (enter >> 1)];
-        if (slot.valid())
-          return d.fail(Status::invalid_stc,
-                        "invariant 'chord-steps' broken: chord %u reaches hex %u along axis %u "
-                        "twice",
-                        c.idx() + 1, ch + 1, (enter >> 1) + 1);
-        slot = c;
-        steps[num_steps++] = ChordStep{HexId(ch), uint8_t(enter)};  // slots bound the count
-        for (uint32_t k = 0; k < 2; ++k) {
-          SheetId& sl = hs[ch * 3 + side[k]];
-          if (!sl.valid()) {
-            sl = SheetId(2 * c.idx() + k);
-            continue;
-          }
-          // The other chord side through this slot is a piece of the same sheet.
-          root[k] = uf_find(pp, root[k]);  // the other side may have moved it
-          const uint32_t x = uf_find(pp, sl.idx());
-          if (x < root[k]) {
-            pp[root[k]] = x;
-            root[k] = x;
-          } else if (x > root[k]) {
-            pp[x] = root[k];
-          }
-        }
-        const uint32_t hf = ch * 6 + (enter ^ 1u);
-        const Link l = link[hf];
-        if (!l.is_half_face()) {
-          end_b = l;
-          break;
-        }
-        const uint32_t o = l.half_face().idx(), f2 = o % 6;
-        const uint8_t* na = next_axis[enter ^ 1u][f2][rt[hf]];
-        const uint32_t s0 = na[side[0]], s1 = na[side[1]];
-        ch = o / 6;
-        enter = f2;
-        if (ch == sh && enter == senter) {
-          // Closed: if the sides come back exchanged, the chord's two sheets are one.
-          if (s0 != side0) uf_union(pp, 2 * c.idx(), 2 * c.idx() + 1);
-          break;
-        }
-        side[0] = s0;
-        side[1] = s1;
-      }
-      if (!blind && (end_a.is_open() || end_b.is_open())) flags |= kChordIncomplete;
-      const QuadId qa = end_a.is_quad() ? end_a.quad() : QuadId::invalid();
-      const QuadId qb = end_b.is_quad() ? end_b.quad() : QuadId::invalid();
-      if (qa.valid()) D.quad_chord[qa] = c;
-      if (qb.valid()) D.quad_chord[qb] = c;
-      if (!D.chord_steps.start.push_back(num_steps) || !D.chord_flags.push_back(flags) ||
-          !D.chord_end_a.push_back(qa) || !D.chord_end_b.push_back(qb))
-        return d.fail(Status::out_of_memory, "out of memory building the chords");
+  // The chord of each slot 3h + a: a union-find through the links of its faces 2a, 2a + 1, held in
+  // hex_chord (parent ids, then chord ids). The smaller slot is kept as the root, so every
+  // parent is below its slot and a chord's root is its first slot in hex order: where the walks
+  // in hex order started it.
+  for (uint32_t h = 0; h < nh; ++h)
+    if (alive(s, h))
+      for (uint32_t a = 0; a < 3; ++a) hc[h * 3 + a] = ChordId(h * 3 + a);
+  const auto find = [hc](uint32_t x) {
+    while (hc[x].idx() != x) {
+      const uint32_t p = hc[hc[x].idx()].idx();
+      hc[x] = ChordId(p);
+      x = p;
     }
+    return x;
+  };
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (h + 8 < nh)  // the slots a few hexes on link to, fetched ahead
+      for (uint32_t f = 0; f < 6; ++f) {
+        const Link l = link[(h + 8) * 6 + f];
+        if (l.is_half_face() && l.half_face().idx() < nh * 6)
+          __builtin_prefetch(hc + (l.half_face().idx() / 6) * 3);
+      }
+    if (!alive(s, h)) continue;
+    for (uint32_t f = 0; f < 6; ++f) {
+      // Each link once, from its smaller side (they are symmetric: two_cells checked them).
+      const Link l = link[h * 6 + f];
+      if (!l.is_half_face() || l.half_face().idx() < h * 6 + f) continue;
+      const uint32_t o = l.half_face().idx();
+      if (o >= nh * 6 || !alive(s, o / 6)) return links_inconsistent(s, d);
+      const uint32_t x = find(h * 3 + (f >> 1)), y = find((o / 6) * 3 + ((o % 6) >> 1));
+      if (x < y)
+        hc[y] = ChordId(x);
+      else if (y < x)
+        hc[x] = ChordId(y);
+    }
+  }
+  // Chord ids in the order of their first slot; a slot's parent, below it, is labelled already.
+  Vec<uint32_t> first(s.alloc());  // first slot of each chord
+  uint32_t nc = 0;
+  for (uint32_t x = 0; x < nh * 3; ++x) {
+    if (!alive(s, x / 3)) continue;
+    const uint32_t p = hc[x].idx();
+    if (p == x) {
+      if (nc >= 0x7fffffffu) return d.fail(Status::limit_exceeded, "too many chords");
+      if (!first.push_back(x))
+        return d.fail(Status::out_of_memory, "out of memory building the chords");
+      hc[x] = ChordId(nc++);
+    } else {
+      hc[x] = hc[p];
+    }
+  }
+  Vec<uint32_t>& start = D.chord_steps.start;
+  Vec<uint32_t> piece(s.alloc());  // union-find parent of each chord side (2c, 2c+1)
+  if (!start.assign(size_t(nc) + 1, 0u) || !piece.resize(size_t(nc) * 2) ||
+      !D.chord_flags.resize(nc) || !D.chord_end_a.resize(nc) || !D.chord_end_b.resize(nc))
+    return d.fail(Status::out_of_memory, "out of memory building the chords of %u hexes", nh);
+  uint32_t* st = start.data();
+  for (uint32_t x = 0; x < nh * 3; ++x)
+    if (alive(s, x / 3)) ++st[hc[x].idx() + 1];
+  for (uint32_t c = 0; c < nc; ++c) st[c + 1] += st[c];
+  uint32_t* pp = piece.data();
+  for (uint32_t i = 0; i < 2 * nc; ++i) pp[i] = i;
+  ChordStep* steps = D.chord_steps.items.data();
+  uint8_t* cf = D.chord_flags.data();
+  QuadId* qa = D.chord_end_a.data();
+  QuadId* qb = D.chord_end_b.data();
+  const auto chord_broken = [&](uint32_t c) {
+    return d.fail(Status::invalid_stc,
+                  "invariant 'chord-steps' broken: walking chord %u does not give its %u slots "
+                  "(a hex along one axis twice, or links that do not pair up)",
+                  c + 1, st[c + 1] - st[c]);
+  };
+  // The next step of a lane reads these: fetched now, while the other lanes step.
+  const auto prefetch = [&](uint32_t h) {
+    __builtin_prefetch(link + h * 6);
+    __builtin_prefetch(hc + h * 3);
+    __builtin_prefetch(hs + h * 3);
+    __builtin_prefetch(rt + h * 6);
+  };
+  const auto begin = [&](ChordLane& w, uint32_t c) {
+    w.c = c;
+    w.sh = first[c] / 3;
+    prefetch(w.sh);
+    w.senter = 2 * (first[c] % 3);
+    w.guard = 0;
+    w.n = 0;
+    w.end_a = Link::open();
+    w.back = true;
+    w.blind = false;
+  };
+  // One step of a lane: 0 goes on, 1 the chord is done, -1 it is broken.
+  const auto advance = [&](ChordLane& w) -> int {
+    if (w.back) {
+      // Back to the start: the hex the chord enters from a non-hex link, or its first slot if
+      // it closes.
+      const Link l = link[w.sh * 6 + w.senter];
+      bool turn = !l.is_half_face();
+      if (turn) {
+        w.end_a = l;
+      } else {
+        const uint32_t o = l.half_face().idx();
+        w.sh = o / 6;
+        w.senter = (o % 6) ^ 1u;
+        prefetch(w.sh);
+        const uint32_t f = first[w.c];
+        if (w.sh == f / 3 && w.senter == 2 * (f % 3)) {
+          w.blind = true;
+          turn = true;
+        } else if (++w.guard > st[w.c + 1] - st[w.c]) {
+          return -1;
+        }
+      }
+      if (!turn) return 0;
+      w.back = false;
+      w.ch = w.sh;
+      w.enter = w.senter;
+      const uint32_t ax0 = w.senter >> 1;
+      w.side0 = w.side[0] = (ax0 + 1) % 3;
+      w.side[1] = (ax0 + 2) % 3;
+      w.root[0] = 2 * w.c;
+      w.root[1] = 2 * w.c + 1;
+    }
+    const uint32_t c = w.c, ch = w.ch, enter = w.enter;
+    if (hc[ch * 3 + (enter >> 1)].idx() != c || st[c] + w.n >= st[c + 1]) return -1;
+    steps[st[c] + w.n++] = ChordStep{HexId(ch), uint8_t(enter)};
+    for (uint32_t k = 0; k < 2; ++k) {
+      SheetId& sl = hs[ch * 3 + w.side[k]];
+      if (!sl.valid()) {
+        sl = SheetId(2 * c + k);
+        continue;
+      }
+      // The other chord side through this slot is a piece of the same sheet.
+      uint32_t r = uf_find(pp, w.root[k]);  // other sides (other lanes too) may have moved it
+      const uint32_t x = uf_find(pp, sl.idx());
+      if (x < r) {
+        pp[r] = x;
+        r = x;
+      } else if (x > r) {
+        pp[x] = r;
+      }
+      w.root[k] = r;
+    }
+    const uint32_t hf = ch * 6 + (enter ^ 1u);
+    const Link l = link[hf];
+    if (!l.is_half_face()) {
+      if (w.blind) return -1;  // a closed chord has no end
+      uint8_t flags = 0;
+      if (w.end_a.is_open() || l.is_open()) flags |= kChordIncomplete;
+      cf[c] = flags;
+      qa[c] = w.end_a.is_quad() ? w.end_a.quad() : QuadId::invalid();
+      qb[c] = l.is_quad() ? l.quad() : QuadId::invalid();
+      return w.n == st[c + 1] - st[c] ? 1 : -1;
+    }
+    const uint32_t o = l.half_face().idx(), f2 = o % 6;
+    const uint8_t* na = next_axis[enter ^ 1u][f2][rt[hf]];
+    const uint32_t s0 = na[w.side[0]], s1 = na[w.side[1]];
+    w.ch = o / 6;
+    w.enter = f2;
+    prefetch(w.ch);
+    if (w.ch == w.sh && w.enter == w.senter) {
+      // Closed: if the sides come back exchanged, the chord's two sheets are one.
+      if (!w.blind) return -1;
+      if (s0 != w.side0) uf_union(pp, 2 * c, 2 * c + 1);
+      cf[c] = uint8_t(kChordBlind);
+      qa[c] = qb[c] = QuadId::invalid();
+      return w.n == st[c + 1] - st[c] ? 1 : -1;
+    }
+    w.side[0] = s0;
+    w.side[1] = s1;
+    return 0;
+  };
+  ChordLane lanes[kLanes];
+  uint32_t active = 0, next = 0;
+  for (; active < kLanes && next < nc; ++active) begin(lanes[active], next++);
+  while (active) {
+    for (uint32_t i = 0; i < active;) {
+      const int r = advance(lanes[i]);
+      if (r < 0) return chord_broken(lanes[i].c);
+      if (r == 0) {
+        ++i;
+      } else if (next < nc) {
+        begin(lanes[i++], next++);
+      } else {
+        lanes[i] = lanes[--active];  // the last lane's walk goes on in lane i
+      }
+    }
+  }
+  first.reset();
+  for (uint32_t c = 0; c < nc; ++c) {  // in chord order, as the walks in hex order wrote them
+    if (qa[c].valid()) D.quad_chord[qa[c]] = ChordId(c);
+    if (qb[c].valid()) D.quad_chord[qb[c]] = ChordId(c);
   }
   // Label the sheets in the order of their first slot, and each chord's two sheets. The
   // Euler characteristic V - E + F of each sheet's quad complex comes along: F counts its
@@ -383,7 +500,6 @@ Status chords_and_sheets(Stc& s, const uint8_t* rt, const uint8_t* firsts, Diag&
       !D.chord_sheet_b.resize(nc) || !D.sheet_euler.reserve(64) || !D.sheet_two_cells.reserve(64) ||
       !D.sheet_self_intersecting.reserve(64))
     return d.fail(Status::out_of_memory, "out of memory labelling the sheets");
-  uint32_t* pp = piece.data();
   uint32_t* lb = label.data();
   uint32_t ns = 0;
   for (uint32_t h = 0; h < nh; ++h) {
@@ -404,7 +520,6 @@ Status chords_and_sheets(Stc& s, const uint8_t* rt, const uint8_t* firsts, Diag&
     if (s0 == s1 || s0 == s2) D.sheet_self_intersecting[s0] = 1;
     if (s1 == s2) D.sheet_self_intersecting[s1] = 1;
   }
-  uint8_t* cf = D.chord_flags.data();
   int32_t* chi = D.sheet_euler.data();
   size_t faces = 0, boundary = 0, open = 0;
   for (uint32_t c = 0; c < nc; ++c) {
