@@ -15,7 +15,7 @@ static const char* kUsage =
     "  stc weave SURFACE -o OUT.exo [--json] [--force] [--netcdf4] [--no-smooth]\n"
     "        [--max-seconds S] [--validate-each-step] [--resolve auto|collapse|drive|none]\n"
     "        [--preserve-surface] [--surface-out SURFACE.obj] [--boundary-pillow auto|off|always]\n"
-    "        [--pillow-layers N]\n"
+    "        [--pillow-layers N] [--reweave-cavity]\n"
     "        Whisker Weaving of a closed quad surface into a hex mesh, smoothed, checked, written\n"
     "        with sheet_1..3, chord_1..3, scaled_jacobian and \"stc:\" info records\n"
     "  stc coarsen MESH.exo --face ELEM:SIDE -o OUT.exo [--json] [--force]\n"
@@ -319,7 +319,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   static const char* const known[] = {"-o", "--json", "--force", "--netcdf4", "--no-smooth",
                                       "--max-seconds", "--validate-each-step", "--resolve",
                                       "--preserve-surface", "--surface-out", "--boundary-pillow",
-                                      "--pillow-layers", NULL};
+                                      "--pillow-layers", "--reweave-cavity", NULL};
   static const char* const valued[] = {"-o", "--max-seconds", "--resolve", "--surface-out",
                                        "--boundary-pillow", "--pillow-layers", NULL};
   for (int i = 0; i < argc; ++i)
@@ -365,6 +365,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     else return usage_error("--resolve takes auto, collapse, drive or none");
   }
   wo.preserve_surface = has_flag(argc, argv, "--preserve-surface");
+  wo.reweave_cavity = has_flag(argc, argv, "--reweave-cavity");
   const char* bp = flag_value(argc, argv, "--boundary-pillow");
   if (bp) {
     if (strcmp(bp, "auto") == 0) wo.boundary_pillow = STC_PILLOW_WHEN_NEEDED;

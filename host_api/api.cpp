@@ -1277,7 +1277,12 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
                           "STC_RESOLVE_NONE: a mesh with wedges is not a hex mesh",
                           wr.wedges);
     } else {
-      st = stc::resolve_wedges(*woven, ro, rr, ctx->diag);
+      // The cavity re-weave only for the closing kept: on every tested closing it would cost
+      // whole weaves of cavities.
+      stc::ResolveOptions kept = ro;
+      kept.reweave_cavity = o.reweave_cavity != 0;
+      if (bridge.deadline > 0) kept.cavity_seconds = std::max(1e-3, bridge.deadline - now_seconds());
+      st = stc::resolve_wedges(*woven, kept, rr, ctx->diag);
       if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }
   }

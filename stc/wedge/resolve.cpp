@@ -7,6 +7,7 @@
 
 #include "stc/check/check.h"
 #include "stc/geom/surface_place.h"
+#include "stc/wedge/cavity.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
@@ -685,6 +686,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   r.hexes_delta = 0;
   r.surface_nodes_restored = r.surface_nodes_placed = 0;
   r.search_trials = r.pillows_before = 0;
+  r.cavity_removed = r.cavity_added = 0;
   r.searched = false;
   r.changes.clear();
   r.failed = Wedge{};
@@ -778,6 +780,21 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       surface_refused = true;
       removed = ks.refused_removed();
       added = ks.refused_added();
+    }
+  }
+  if (o.reweave_cavity && r.wedges > 0) {  // the last resort (cavity.h); keeps the surface
+    CavityOptions co;
+    co.total_seconds = o.cavity_seconds;
+    CavityReport cr;
+    Diag cd;
+    const Status cs = reweave_cavity(s, co, cr, cd);
+    if (cs == Status::out_of_memory) return d.fail(cs, "%s", cd.message());
+    if (cs == Status::ok) {
+      r.cavity_removed = cr.hexes_removed;
+      r.cavity_added = cr.hexes_added;
+      r.quads_removed = r.quads_added = 0;
+      r.changes.clear();
+      return Status::ok;
     }
   }
   r.failed = failed;

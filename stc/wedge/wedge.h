@@ -493,6 +493,11 @@ struct ResolveOptions {
   // faces, a whole resolve_one of a wedge) 13 changed (157 -> 264). With all four, the knots
   // of cube_coarse and sphere_coarse found no path in 20,000 trials.
   bool knot_folds = false;
+  // When the one-at-a-time pass and the knot search leave wedges: the last resort,
+  // reweave_cavity (stc/wedge/cavity.h, default CavityOptions): the hexes around the wedges are
+  // replaced by a wedge-free weave of the cavity they fill (the input surface is kept).
+  bool reweave_cavity = false;
+  double cavity_seconds = 0;  // its CavityOptions::total_seconds (a host's time limit)
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
@@ -531,6 +536,8 @@ struct ResolutionReport : ResolutionCounts {
   uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
   bool searched = false;         // one at a time failed and the knot search ran
   uint32_t search_trials = 0;    // steps the knot search tried
+  // reweave_cavity resolved the wedges: the cavity's hexes removed and the new ones (else 0).
+  uint32_t cavity_removed = 0, cavity_added = 0;
   Vec<SurfaceChange> changes;    // every quad removed or added, in a deterministic order
   Wedge failed;                  // the wedge being resolved when it failed (hex invalid: none)
 };

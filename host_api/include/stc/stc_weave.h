@@ -64,6 +64,11 @@ typedef struct stc_weave_options {
   int pillow_layers;       /* layers of the pillow, each under the last (1..4; 0 means 2): the
                               most that STC_PILLOW_WHEN_NEEDED tries, those STC_PILLOW_ALWAYS
                               makes */
+  int reweave_cavity;      /* 1: when the wedges of the closing kept form a knot that neither the
+                              one-at-a-time pass nor the knot search resolves, the hexes around
+                              them are replaced by a wedge-free weave of the cavity they fill
+                              (the input surface is kept); 0 (default): off. Not used for the
+                              closings the weave tests. */
 } stc_weave_options;
 
 typedef struct stc_weave_report {
