@@ -372,7 +372,6 @@ Status weave_cavity(const Stc& s, const Cavity& cav, const CavityOptions& o, Stc
   wo.max_seconds = o.max_seconds;
   wo.max_steps = o.max_steps;
   WeaveReport wr(s.alloc());
-  t.clean = true;
   // The plain weave first (its first closing, in about a second on these sizes); only when its
   // wedges do not resolve keeping the surface, the weave that tests its closings (much slower).
   t.weave = weave(m, wo, cs, wr, d);
@@ -568,9 +567,10 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
       ++t.grows;
       if (cav.size() == n0) break;
     }
+    t.clean = bc.clean;
     if (!bc.clean) {
-      snprintf(t.why, sizeof t.why, "ring %u: no clean boundary (%u hexes, %u quads: %s)", ring,
-               t.hexes, t.quads, bc.why);
+      snprintf(t.why, sizeof t.why, "ring %u: no clean boundary (%u hexes, %u quads: %.80s)",
+               ring, t.hexes, t.quads, bc.why);
       continue;
     }
     Stc cs(s.alloc());
@@ -582,7 +582,7 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
     if (ws != Status::ok) continue;
     const Status sp = splice(s, cav, cs, qmap, r, wd);
     if (sp != Status::ok) {
-      snprintf(t.why, sizeof t.why, "splice: %s: %.120s", status_name(sp), wd.message());
+      snprintf(t.why, sizeof t.why, "splice: %s: %.100s", status_name(sp), wd.message());
       Diag scratch;
       if (before.restore(s, scratch) != Status::ok)
         return d.fail(Status::out_of_memory, "%s", scratch.message());

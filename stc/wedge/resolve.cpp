@@ -782,6 +782,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       added = ks.refused_added();
     }
   }
+  char cavity_note[300] = "";
   if (o.reweave_cavity && r.wedges > 0) {  // the last resort (cavity.h); keeps the surface
     CavityOptions co;
     co.total_seconds = o.cavity_seconds;
@@ -796,6 +797,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       r.changes.clear();
       return Status::ok;
     }
+    snprintf(cavity_note, sizeof cavity_note, "%.290s; ", cd.message());
   }
   r.failed = failed;
   d.clear();
@@ -810,11 +812,13 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     STC_TRY(find_wedges(s, orig, d));
     char names[400];
     name_wedges(orig, names, sizeof names);
-    return d.fail(Status::unsupported,
+    d.fail(Status::unsupported,
                   "the surface must be preserved, but resolving the %zu wedges changes it (%u "
                   "input quads removed, %u added; no surface-preserving resolution was found, %u "
                   "knot search trials%s):%s",
                   orig.size(), removed, added, r.search_trials, restore_note, names);
+    if (cavity_note[0]) d.prefix("%s", cavity_note);
+    return Status::unsupported;
   }
   // A move refused inside (invalid_argument: a collapse that would glue a hex to itself, an
   // edge that cannot be opened) is a way that is closed, not a bad argument of this call.
@@ -822,6 +826,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   d.fail(code, "%s", first.message());
   if (r.searched)
     d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);
+  if (cavity_note[0]) d.prefix("%s", cavity_note);
   return code;
 }
 
