@@ -7,6 +7,7 @@
 
 #include "stc/check/check.h"
 #include "stc/geom/surface_place.h"
+#include "stc/wedge/cavity.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
@@ -699,6 +700,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   r.surface_nodes_restored = r.surface_nodes_placed = 0;
   r.search_trials = r.pillows_before = 0;
   r.invalid_steps_undone = r.invalid_finishes = 0;
+  r.cavity_removed = r.cavity_added = 0;
   r.searched = false;
   r.changes.clear();
   r.failed = Wedge{};
@@ -800,6 +802,24 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
       added = ks.refused_added();
     }
   }
+  char cavity_note[300] = "";
+  if (o.reweave_cavity && r.wedges > 0) {  // the last resort (cavity.h); keeps the surface
+    CavityOptions co;
+    co.total_seconds = o.cavity_seconds;
+    CavityReport cr;
+    Diag cd;
+    const Status cs = reweave_cavity(s, co, cr, cd);
+    if (cs == Status::out_of_memory) return d.fail(cs, "%s", cd.message());
+    if (cs == Status::ok) {
+      r.cavity_removed = cr.hexes_removed;
+      r.cavity_added = cr.hexes_added;
+      r.quads_removed = r.quads_added = 0;
+      r.changes.clear();
+      r.left.clear();
+      return Status::ok;
+    }
+    snprintf(cavity_note, sizeof cavity_note, "%.290s; ", cd.message());
+  }
   r.failed = failed;
   d.clear();
   // On failure quads_removed and quads_added are nonzero only when the wedges resolved but the
@@ -814,11 +834,13 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     char names[400];
     name_wedges(orig, names, sizeof names);
     if (!r.left.copy_from(orig)) return d.fail(Status::out_of_memory, "out of memory listing the wedges");
-    return d.fail(Status::unsupported,
+    d.fail(Status::unsupported,
                   "the surface must be preserved, but resolving the %zu wedges changes it (%u "
                   "input quads removed, %u added; no surface-preserving resolution was found, %u "
                   "knot search trials%s):%s",
                   orig.size(), removed, added, r.search_trials, restore_note, names);
+    if (cavity_note[0]) d.prefix("%s", cavity_note);
+    return Status::unsupported;
   }
   // A move refused inside (invalid_argument: a collapse that would glue a hex to itself, an
   // edge that cannot be opened) is a way that is closed, not a bad argument of this call; so is
@@ -840,6 +862,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   d.fail(code, "%s", first.message());
   if (r.searched)
     d.prefix("(no knot search path resolves in %u trials) ", r.search_trials);
+  if (cavity_note[0]) d.prefix("%s", cavity_note);
   return code;
 }
 
