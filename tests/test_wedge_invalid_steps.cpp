@@ -54,6 +54,20 @@ const Woven& cube_avoid_folds() {
   return w;
 }
 
+// The closing of cube_avoid_folds copied into s; false (the case is skipped) when ../shared is
+// absent or the weave failed.
+bool copy_cube_avoid_folds(Stc& s, Diag& d) {
+  const Woven& w = cube_avoid_folds();
+  if (!w.present || w.st != Status::ok) {
+    MESSAGE("skipped: ../shared/surfaces/gmsh is absent or the weave failed");
+    return false;
+  }
+  StcSnapshot copy;
+  REQUIRE_OK(copy.save(w.s, d));
+  REQUIRE_OK(copy.restore(s, d));
+  return true;
+}
+
 // Whether a live hex has a mesh edge a-b.
 bool hex_has_edge(const Stc& s, HexId h, uint32_t a, uint32_t b) {
   if (!(s.hex_flags[h] & kHexAlive)) return false;
@@ -88,16 +102,9 @@ TEST_CASE("invalid steps: the weave's trials of cube_coarse (avoid_folds 1) do n
 
 TEST_CASE("invalid steps: collapse_wedge refuses a merge that would put a mesh edge on two "
           "2-cells, naming the hexes") {
-  const Woven& w = cube_avoid_folds();
-  if (!w.present || w.st != Status::ok) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent or the weave failed");
-    return;
-  }
   Stc s;
   Diag d;
-  StcSnapshot copy;
-  REQUIRE_OK(copy.save(w.s, d));
-  REQUIRE_OK(copy.restore(s, d));
+  if (!copy_cube_avoid_folds(s, d)) return;
   Vec<Wedge> ws;
   REQUIRE_OK(find_wedges(s, ws, d));
   REQUIRE(ws.size() == 4);
@@ -138,16 +145,11 @@ TEST_CASE("invalid steps: collapse_wedge refuses a merge that would put a mesh e
 
 TEST_CASE("invalid steps: resolve_wedges on cube_coarse (avoid_folds 1) ends wedge_stuck, every "
           "step validated, the STC as it was") {
-  const Woven& w = cube_avoid_folds();
-  if (!w.present || w.st != Status::ok) {
-    MESSAGE("skipped: ../shared/surfaces/gmsh is absent or the weave failed");
-    return;
-  }
   Stc s;
   Diag d;
+  if (!copy_cube_avoid_folds(s, d)) return;
   StcSnapshot snap;
-  REQUIRE_OK(snap.save(w.s, d));
-  REQUIRE_OK(snap.restore(s, d));
+  REQUIRE_OK(snap.save(s, d));
   ResolveOptions ro;
   StepValidator v;
   ro.wedge.validate = true;
