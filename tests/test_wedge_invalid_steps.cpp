@@ -183,12 +183,8 @@ TEST_CASE("invalid steps: on an STC that is invalid already, every step is refus
   // One wedge (the top quad of hex (1,1,3) of the 4x4x4 box collapsed), then a face between
   // hexes (3,3,0) and (3,3,1) opened: their chord ends inside at no wedge.
   Stc s;
-  build_box(s);
+  box_one_wedge(s);
   Diag d;
-  WedgeOptions o;
-  WedgeStep st;
-  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
-  REQUIRE(count_wedge_hexes(s) == 1);
   const HalfFaceId up = half_face(HexId(box_hex(3, 3, 0)), 5);
   REQUIRE(s.link[up].is_half_face());
   REQUIRE(hex_of(s.link[up].half_face()).idx() == box_hex(3, 3, 1));

@@ -27,26 +27,6 @@ namespace {
 
 using Validator = wedgetest::StepValidator;
 
-// Two wedges from collapsing the interior face between hexes (1,1,1) and (1,1,2).
-void two_wedges(Stc& s) {
-  build_box(s);
-  Diag d;
-  WedgeOptions o;
-  WedgeStep st;
-  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 1)), 5), 0, o, st, d));
-  REQUIRE(count_wedge_hexes(s) == 2);
-}
-
-// One wedge from collapsing the top surface quad of hex (1,1,3).
-void one_wedge(Stc& s) {
-  build_box(s);
-  Diag d;
-  WedgeOptions o;
-  WedgeStep st;
-  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
-  REQUIRE(count_wedge_hexes(s) == 1);
-}
-
 ResolutionReport run(Stc& s, ResolveStrategy strategy, Validator& v, Status want = Status::ok) {
   ResolveOptions o;
   o.strategy = strategy;
@@ -70,7 +50,7 @@ ResolutionReport run(Stc& s, ResolveStrategy strategy, Validator& v, Status want
 
 TEST_CASE("resolve: two wedges of an interior face, collapsed to the surface") {
   Stc s;
-  two_wedges(s);
+  box_two_wedges(s);
   Validator v;
   const ResolutionReport r = run(s, ResolveStrategy::collapse_only, v);
   CHECK(v.errors.empty());
@@ -90,7 +70,7 @@ TEST_CASE("resolve: two wedges of an interior face, collapsed to the surface") {
 
 TEST_CASE("resolve: the wedge of a collapsed surface face, driven to the surface") {
   Stc s;
-  one_wedge(s);
+  box_one_wedge(s);
   Validator v;
   const ResolutionReport r = run(s, ResolveStrategy::drive_only, v);
   CHECK(v.errors.empty());
@@ -107,7 +87,7 @@ TEST_CASE("resolve: the wedge of a collapsed surface face, driven to the surface
 
 TEST_CASE("resolve: drive-only on the two wedges of an interior face succeeds or changes nothing") {
   Stc s;
-  two_wedges(s);
+  box_two_wedges(s);
   StcSnapshot snap;
   Diag d;
   REQUIRE_OK(snap.save(s, d));
@@ -126,7 +106,7 @@ TEST_CASE("resolve: drive-only on the two wedges of an interior face succeeds or
 
 TEST_CASE("resolve: the default drives, and collapses only when stuck") {
   Stc s;
-  one_wedge(s);
+  box_one_wedge(s);
   Validator v;
   const ResolutionReport r = run(s, ResolveStrategy::drive_then_collapse, v);
   CHECK(v.errors.empty());
@@ -138,7 +118,7 @@ TEST_CASE("resolve: the default drives, and collapses only when stuck") {
 
 TEST_CASE("resolve: surface-preserving mode refuses a resolution that changes the surface") {
   Stc s;
-  one_wedge(s);
+  box_one_wedge(s);
   StcSnapshot snap;
   Diag d;
   REQUIRE_OK(snap.save(s, d));

@@ -40,6 +40,26 @@ inline void build_box(Stc& s) {
   REQUIRE(build_stc_from_hexes(m, s, d) == Status::ok);
 }
 
+// Two wedges from collapsing the interior face between hexes (1,1,1) and (1,1,2) of the box.
+inline void box_two_wedges(Stc& s) {
+  build_box(s);
+  Diag d;
+  WedgeOptions o;
+  WedgeStep st;
+  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 1)), 5), 0, o, st, d));
+  REQUIRE(count_wedge_hexes(s) == 2);
+}
+
+// One wedge from collapsing the top surface quad of hex (1,1,3) of the box.
+inline void box_one_wedge(Stc& s) {
+  build_box(s);
+  Diag d;
+  WedgeOptions o;
+  WedgeStep st;
+  REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 3)), 5), 0, o, st, d));
+  REQUIRE(count_wedge_hexes(s) == 1);
+}
+
 // A gmsh surface (name without .obj) woven by the weave's first closing, once per process: the
 // woven core is kept in a snapshot and each case restores it into its own Stc (restore rebuilds
 // the dual by build_wedge_dual, the weave's own last step, so the state is the woven one bit for
