@@ -5,20 +5,13 @@
 #include <cstring>
 
 #include "stc/check/check.h"
+#include "stc/core/union_find.h"
 #include "stc/dual/stc.h"
 
 namespace stc {
 namespace {
 
 constexpr uint32_t kNone = 0xffffffffu;
-
-inline uint32_t uf_find(uint32_t* p, uint32_t x) {
-  while (p[x] != x) {
-    p[x] = p[p[x]];
-    x = p[x];
-  }
-  return x;
-}
 
 inline void uf_union(uint32_t* p, uint32_t a, uint32_t b) {
   a = uf_find(p, a);

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "stc/check/check.h"
+#include "stc/core/union_find.h"
 #include "stc/geom/mesh_check.h"
 #include "stc/weave/weave.h"
 #include "stc/wedge/wedge.h"
@@ -56,14 +57,6 @@ struct Pair {
   bool operator<(const Pair& o) const { return p != o.p ? p < o.p : q < o.q; }
   bool operator==(const Pair& o) const { return p == o.p && q == o.q; }
 };
-
-uint32_t find_root(Vec<uint32_t>& up, uint32_t x) {
-  while (up[x] != x) {
-    up[x] = up[up[x]];
-    x = up[x];
-  }
-  return x;
-}
 
 // What the boundary check found: the nodes where it is not a surface the weave takes.
 struct BoundaryCheck {
@@ -259,7 +252,7 @@ class Cavity {
       } else {
         const uint32_t p = std::min(ue[i].q, ue[i + 1].q), q = std::max(ue[i].q, ue[i + 1].q);
         ok = pairs.push_back(Pair{p, q}) && ok;
-        const uint32_t rp = find_root(up, p), rq = find_root(up, q);
+        const uint32_t rp = uf_find(up.data(), p), rq = uf_find(up.data(), q);
         if (rp != rq) up[std::max(rp, rq)] = std::min(rp, rq);
       }
       i = j;
@@ -322,7 +315,7 @@ class Cavity {
       }
     }
     if (!ok) return d.fail(Status::out_of_memory, "out of memory checking a cavity");
-    for (uint32_t q = 0; q < nq; ++q) c.components += find_root(up, q) == q;
+    for (uint32_t q = 0; q < nq; ++q) c.components += uf_find(up.data(), q) == q;
     c.euler = int64_t(nv) - int64_t(c.edges) + int64_t(nq);
     std::sort(bad_.begin(), bad_.end());
     (void)bad_.resize(size_t(std::unique(bad_.begin(), bad_.end()) - bad_.begin()));

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "stc/check/check.h"
+#include "stc/core/union_find.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
@@ -16,14 +17,6 @@ constexpr uint32_t kNone = 0xffffffffu;
 
 inline bool alive(const Stc& s, HexId h) { return s.hex_flags[h] & kHexAlive; }
 inline bool is_wedge(const Stc& s, HexId h) { return (s.hex_flags[h] & (kHexAlive | kHexWedge)) == (kHexAlive | kHexWedge); }
-
-inline uint32_t uf_find(uint32_t* p, uint32_t x) {
-  while (p[x] != x) {
-    p[x] = p[p[x]];
-    x = p[x];
-  }
-  return x;
-}
 
 bool hex_has(const Hex8& h, NodeId v) {
   for (int i = 0; i < 8; ++i)

@@ -5,20 +5,13 @@
 #include <cstdio>
 
 #include "stc/check/check.h"
+#include "stc/core/union_find.h"
 #include "stc/wedge/wedge.h"
 
 namespace stc {
 namespace {
 
 inline bool alive(const Stc& s, HexId h) { return s.hex_flags[h] & kHexAlive; }
-
-inline uint32_t uf_find(uint32_t* p, uint32_t x) {
-  while (p[x] != x) {
-    p[x] = p[p[x]];
-    x = p[x];
-  }
-  return x;
-}
 
 // One face crossed by a walk around a mesh edge: near is the side the walk leaves, far the side
 // it enters.
