@@ -338,6 +338,10 @@ struct SearchNode {
 // Rates a closing the search found (the operations from the search's root that empty the
 // front): *rank 0 is taken at once, higher ranks are kept while the search goes on for a lower
 // one; *stop ends the search with the best closing so far.
+// The rank of a closing whose STC breaks an invariant (or of a path that does not close): never
+// kept, by the searches or the ways.
+constexpr int kRankInvalid = 4;
+
 struct ClosingJudge {
   Status (*rate)(void* user, const Vec<Op>& path, int* rank, bool* stop) = nullptr;
   void* user = nullptr;
@@ -614,6 +618,13 @@ class FrontSearch {
       const uint64_t more = uint64_t(judge.more_factor) * *expanded_ + judge.more_states;
       if (*expanded_ + more < stop_at_) stop_at_ = *expanded_ + more;
     }
+    // A closing whose STC breaks an invariant is no closing: the search goes on (cube_coarse
+    // with its quads reordered kept one with a face on three hex sides, and the weave ended in
+    // invalid_stc on a valid surface).
+    if (rank >= kRankInvalid) {
+      *stop = false;
+      return Status::ok;
+    }
     if (!*found || rank < best_rank) {
       if (!out.copy_from(cand_)) return oom(d);
       best_rank = rank;
@@ -776,6 +787,7 @@ class Weaver {
   // or, when the surface must be preserved, wedges that resolve keeping it (1: rank 2 is then
   // a resolution the final pass refuses).
   int good_rank() const { return opt_.resolve && opt_.resolve->preserve_surface ? 1 : 2; }
+  Diag invalid_d_;  // why the last closing rated kRankInvalid was invalid
   Status test_volume(const Vec<Op>* path, int* rank);
   Status extract_volume(const Front& f, const Stc& src);
   Status save_volume(uint32_t c, uint32_t h0);
@@ -1180,6 +1192,12 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
     search_.judge.user = this;
     search_.judge.accept_rank = 1;
     search_.judge.more_states = lim.budget / 10;
+  } else {
+    // Without trials the first valid closing is taken.
+    search_.judge.rate = rate_cb;
+    search_.judge.user = this;
+    search_.judge.accept_rank = 0;
+    search_.judge.more_states = lim.budget / 10;
   }
   const auto t_search = std::chrono::steady_clock::now();
   STC_TRY(search_.run(front_, lim, plan_, found, &expanded, d_));
@@ -1271,10 +1289,13 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
     wedges = wedges || o.kind == OpKind::wedge_glue || o.kind == OpKind::collapse;
   // A closing without wedges is checked (strictly, as the weave's result is): the search from a
   // layer met wedge-free closings with a face digon on c3_F14_00017 in preserving mode, which
-  // failed the whole weave with invalid_stc. Invalid, it rates 3.
-  if (!wedges) return check_closing(path, rank);
-  if (trials_left_ == 0) {
-    *rank = 3;
+  // failed the whole weave with invalid_stc. Invalid, it rates kRankInvalid.
+  if (!wedges) {
+    return check_closing(path, rank);
+  }
+  if (!opt_.resolve || trials_left_ == 0) {
+    STC_TRY(test_volume(&path, rank));  // checked only: rank 3, or kRankInvalid
+    if (!opt_.resolve && *rank == 3) *rank = 0;
     *stop = true;
     return Status::ok;
   }
@@ -1287,9 +1308,9 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
 }
 
 // Rank 0 when the wedge-free volume closed by front_ and out_ after `path` passes the strict
-// check, else 3. Only running out of memory is an error.
+// check, else kRankInvalid. Only running out of memory is an error.
 Status Weaver::check_closing(const Vec<Op>& path, int* rank) {
-  *rank = 3;
+  *rank = kRankInvalid;
   Diag d;
   if (!trial_raw_.hex_nodes.copy_from(out_.hex_nodes) ||
       !trial_raw_.hex_flags.copy_from(out_.hex_flags) ||
@@ -1313,17 +1334,23 @@ Status Weaver::check_closing(const Vec<Op>& path, int* rank) {
   if (knobs().trace && st != Status::ok)
     fprintf(stderr, "closing of volume %u without wedges is invalid: %s\n", cur_comp_ + 1,
             d.message());
-  if (st == Status::ok) *rank = 0;
+  if (st == Status::ok) {
+    *rank = 0;
+  } else {
+    invalid_d_ = d;
+    rep_.closings_invalid++;
+  }
   return Status::ok;
 }
 
 // Rates the volume closed by front_ and out_ after `path` (null: front_ is closed already):
 // 0 without wedges, 1 when resolve_wedges succeeds leaving the surface as it is, 2 when it
 // succeeds changing it (with preserve_surface: when it fails only because the surface would
-// change), 3 otherwise. A trial that fails is a rank; only running out of memory
-// is an error.
+// change), 3 otherwise (also when no trial is left or without resolution), kRankInvalid when
+// the path does not close the front or its STC breaks an invariant (invalid_d_ says which).
+// A trial that fails is a rank; only running out of memory is an error.
 Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
-  *rank = 3;
+  *rank = kRankInvalid;
   Diag d;
   const Front* closed = &front_;
   const Stc* src = &out_;
@@ -1338,13 +1365,20 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
     for (const Op& o : *path) {
       const Status st = trial_front_.apply(o, &trial_raw_, d);
       if (st == Status::out_of_memory) return d_.fail(st, "out of memory testing a closing");
-      if (st != Status::ok) return Status::ok;
+      if (st != Status::ok) {
+        invalid_d_ = d;
+        return Status::ok;
+      }
     }
     trial_front_.touched().clear();
     closed = &trial_front_;
     src = &trial_raw_;
   }
-  if (closed->num_front_quads() != 0) return Status::ok;
+  if (closed->num_front_quads() != 0) {
+    invalid_d_.fail(Status::weave_failed, "the path leaves %zu front quads",
+                    closed->num_front_quads());
+    return Status::ok;
+  }
   if (closed->wedges().empty()) {
     *rank = 0;
     return Status::ok;
@@ -1366,6 +1400,23 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
       *rank = int(rated_[k + 1]);
       return Status::ok;
     }
+  // Checked whatever the trial budget: a closing breaking an invariant is never kept.
+  Status st = build_wedge_dual(trial_, d);
+  if (st == Status::ok) st = check_wedge_state(trial_, d);
+  if (st == Status::out_of_memory)
+    return d_.fail(st, "out of memory testing a closing: %s", d.message());
+  if (st != Status::ok) {
+    if (knobs().trace)
+      fprintf(stderr, "closing of volume %u with %zu wedges is invalid: %s\n", cur_comp_ + 1,
+              closed->wedges().size(), d.message());
+    invalid_d_ = d;
+    rep_.closings_invalid++;
+    if (!rated_.push_back(key) || !rated_.push_back(uint64_t(kRankInvalid)))
+      return d_.fail(Status::out_of_memory, "out of memory testing a closing");
+    return Status::ok;
+  }
+  *rank = 3;
+  if (!opt_.resolve || trials_left_ == 0) return Status::ok;
   // Past the volume's budget of trial hexes no closing is tested any more.
   if (trial_.hex_nodes.size() > trial_hexes_left_) {
     trials_left_ = 0;
@@ -1375,11 +1426,9 @@ Status Weaver::test_volume(const Vec<Op>* path, int* rank) {
   --trials_left_;
   rep_.closings_tested++;
   const auto t_trial = std::chrono::steady_clock::now();
-  Status st = build_wedge_dual(trial_, d);
-  if (st == Status::ok) st = check_wedge_state(trial_, d);
   ResolutionReport rr(alloc_);
   const bool ro_preserve = opt_.resolve->preserve_surface;
-  if (st == Status::ok) {
+  {
     ResolveOptions ro = *opt_.resolve;
     ro.wedge.on_step = nullptr;  // the host observes the real resolution, not the trials
     ro.wedge.user = nullptr;
@@ -1559,17 +1608,23 @@ Status Weaver::weave_volume(uint32_t c) {
     const bool last = t + 1 == kNumTunings;
     const uint64_t states0 = rep_.search_states;
     if (kept >= 0) state_cap_ = states0 + kept_states;
-    const Status st = grow_volume(c, kTunings[t], last && kept < 0 ? ~uint64_t(0) : steps_ + bound);
+    Status st = grow_volume(c, kTunings[t], last && kept < 0 ? ~uint64_t(0) : steps_ + bound);
     if (st == Status::ok) {
       rank = 0;
       if (!front_.wedges().empty()) {
         rank = 3;
         if (closed_rank_ >= 0) {
           rank = closed_rank_;
-        } else if (opt_.resolve && trials_left_ > 0) {
-          STC_TRY(test_volume(nullptr, &rank));
+        } else {
+          STC_TRY(test_volume(nullptr, &rank));  // checked at least, tried when trials are left
         }
       }
+      // A way whose closing breaks an invariant failed: it is never kept.
+      if (rank >= kRankInvalid)
+        st = d_.fail(Status::weave_failed, "volume %u: way %d closed it with an invalid STC: %s",
+                     c + 1, t, invalid_d_.message());
+    }
+    if (st == Status::ok) {
       if (!opt_.resolve || rank <= good_rank()) break;  // better than a closing kept aside
       if (kept < 0 && comp.count > opt_.resolve_ways_max_quads) break;
       // Wedges that do not resolve. A volume the search from the surface closed is closed by
@@ -1631,7 +1686,8 @@ Status Weaver::weave_volume(uint32_t c) {
           if (!front_.wedges().empty()) {
             rank = 3;
             if (closed_rank_ >= 0) rank = closed_rank_;
-            else if (opt_.resolve && trials_left_ > 0) STC_TRY(test_volume(nullptr, &rank));
+            else STC_TRY(test_volume(nullptr, &rank));
+            if (rank >= kRankInvalid) rank = 3;  // checked above: not reached
           }
           break;
         }
@@ -1921,15 +1977,22 @@ Status Weaver::finish() {
   }
   id.reset(); pos_.reset(); parent_.reset();  // used up: not kept through the dual's peak
   // With wedges the dual is built and checked by the wedge module (their z faces are open).
+  // A result breaking an invariant is the weave's failure, not the input's: weave_failed with
+  // the invariant named (closings are checked as they are kept; the greedy's wedge-free closings
+  // of large volumes are checked here only, as a second check would cost the dual's time again).
+  Status st = Status::ok;
   if (rep_.wedge_records.empty()) {
     STC_TRY(build_dual(out_, d_));
     // Strict: the weave finishes edges with at least three hexes, so a wedge-free result has no
     // degree-2 2-cell and must have no face digon either.
-    if (opt_.check_result) STC_TRY(check_stc(out_, kCheckStrict, d_));
+    if (opt_.check_result) st = check_stc(out_, kCheckStrict, d_);
   } else {
     STC_TRY(build_wedge_dual(out_, d_));
-    if (opt_.check_result) STC_TRY(check_wedge_state(out_, d_));
+    if (opt_.check_result) st = check_wedge_state(out_, d_);
   }
+  if (st == Status::invalid_stc)
+    return d_.fail(Status::weave_failed, "the woven STC is invalid: %s", Diag(d_).message());
+  STC_TRY(st);
   const DualIndex& du = out_.dual;
   rep_.hexes = out_.hex_nodes.size();
   rep_.nodes = out_.node_xyz.size();

@@ -119,6 +119,9 @@ struct WeaveReport {
   size_t search_states = 0;  // states the searches visited
   size_t closings_tested = 0;     // closings with wedges tested by resolve_wedges
   size_t closings_resolved = 0;   // of those, closings whose wedges resolved
+  // Closings refused because their STC broke an invariant (or the path did not close): the
+  // searches and ways go on past them (a volume with wedges counted once however often met).
+  size_t closings_invalid = 0;
   // Per volume, the kind of closing kept: 0 no wedge, 1 wedges resolving without a surface
   // change, 2 wedges resolving with one, 3 wedges that did not resolve (or not tested).
   size_t closing_kinds[4] = {};
