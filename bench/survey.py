@@ -16,7 +16,9 @@ def main():
     ap.add_argument("--stc", default=os.path.join(here, "..", "build", "bin", "stc"))
     ap.add_argument("--shared", default=os.path.join(here, "..", "..", "shared"))
     ap.add_argument("--set", default="plantri,gmsh", help="plantri, gmsh or both")
-    ap.add_argument("--max-seconds", default="30")
+    ap.add_argument("--max-seconds", default="30", help="wall-clock limit per surface (0: none)")
+    ap.add_argument("--max-cpu-seconds", help="CPU-time limit per surface (stc weave "
+                    "--max-cpu-seconds): unlike the wall-clock one, the same on a loaded machine")
     ap.add_argument("--json-out", help="write every report as one JSON list here")
     ap.add_argument("extra", nargs="*", help="stc weave flags passed through (after --)")
     a = ap.parse_args()
@@ -33,6 +35,8 @@ def main():
         name = os.path.splitext(os.path.basename(f))[0]
         out = os.path.join(tmp, name + ".exo")
         cmd = [a.stc, "weave", f, "-o", out, "--force", "--json", "--max-seconds", a.max_seconds]
+        if a.max_cpu_seconds is not None:
+            cmd += ["--max-cpu-seconds", a.max_cpu_seconds]
         cmd += a.extra
         p = subprocess.run(cmd, capture_output=True, text=True)
         try:

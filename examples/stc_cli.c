@@ -13,7 +13,8 @@ static const char* kUsage =
     "        [--summary-info]   read IN (Exodus II, OBJ, OFF) and write it as Exodus II;\n"
     "        element variables sheet_1..3, chord_1..3 / scaled_jacobian, \"stc:\" info records\n"
     "  stc weave SURFACE -o OUT.exo [--json] [--force] [--netcdf4] [--no-smooth]\n"
-    "        [--max-seconds S] [--validate-each-step] [--resolve auto|collapse|drive|none]\n"
+    "        [--max-seconds S] [--max-cpu-seconds S] [--validate-each-step]\n"
+    "        [--resolve auto|collapse|drive|none]\n"
     "        [--preserve-surface] [--surface-out SURFACE.obj] [--boundary-pillow auto|off|always]\n"
     "        [--pillow-layers N] [--reweave-cavity]\n"
     "        Whisker Weaving of a closed quad surface into a hex mesh, smoothed, checked, written\n"
@@ -329,9 +330,11 @@ static void json_resolution_counts(const stc_weave_report* wr) {
  * names them; none on success), as members after ", ". */
 static void json_resolution_more(const stc_weave_report* wr) {
   printf(", \"steps\": %zu, \"drives_undone\": %zu, \"knot_searched\": %s, "
-         "\"knot_search_trials\": %zu, \"wedges_left\": %zu, \"wedges\": [",
+         "\"knot_search_trials\": %zu, \"invalid_steps_undone\": %zu, "
+         "\"invalid_finishes\": %zu, \"wedges_left\": %zu, \"wedges\": [",
          wr->resolve_steps, wr->drives_undone, wr->knot_searched ? "true" : "false",
-         wr->knot_search_trials, wr->wedges_left);
+         wr->knot_search_trials, wr->invalid_steps_undone, wr->invalid_finishes,
+         wr->wedges_left);
   for (size_t k = 0; k < wr->wedges_left && k < STC_WEAVE_REPORT_WEDGES; ++k)
     printf("%s{\"hex\": %u, \"apex\": %u}", k ? ", " : "", wr->wedge_hex[k] + 1,
            wr->wedge_apex[k] + 1);
@@ -348,7 +351,9 @@ static void json_weave_failure(stc_context* ctx, const char* in, const char* sta
   printf(", \"status\": \"%s\", \"stage\": \"%s\", \"message\": ", stc_status_name(s), stage);
   json_string(stc_errmsg(ctx));
   if (wr->stage == STC_STAGE_NOT_WOVEN) {
-    printf(", \"searches\": %zu, \"weave_seconds\": %.6f", wr->searches, wr->seconds);
+    /* hexes: those made when a limit or a cancel stopped the weave (else 0) */
+    printf(", \"hexes\": %zu, \"searches\": %zu, \"weave_seconds\": %.6f", wr->hexes,
+           wr->searches, wr->seconds);
   } else {
     json_weave_figures(wr);
     printf(", \"resolution\": {");
@@ -368,10 +373,12 @@ static int weave_failed_after(stc_context* ctx, int json, const char* in, const 
 
 static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   static const char* const known[] = {"-o", "--json", "--force", "--netcdf4", "--no-smooth",
-                                      "--max-seconds", "--validate-each-step", "--resolve",
+                                      "--max-seconds", "--max-cpu-seconds",
+                                      "--validate-each-step", "--resolve",
                                       "--preserve-surface", "--surface-out", "--boundary-pillow",
                                       "--pillow-layers", "--reweave-cavity", NULL};
-  static const char* const valued[] = {"-o", "--max-seconds", "--resolve", "--surface-out",
+  static const char* const valued[] = {"-o", "--max-seconds", "--max-cpu-seconds", "--resolve",
+                                       "--surface-out",
                                        "--boundary-pillow", "--pillow-layers", NULL};
   for (int i = 0; i < argc; ++i)
     if (strncmp(argv[i], "--", 2) == 0 || strcmp(argv[i], "-o") == 0) {
@@ -406,6 +413,13 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     char* end = NULL;
     wo.max_seconds = strtod(ms, &end);
     if (!end || *end || wo.max_seconds < 0) return usage_error("--max-seconds needs a number >= 0");
+  }
+  const char* mcs = flag_value(argc, argv, "--max-cpu-seconds");
+  if (mcs) {
+    char* end = NULL;
+    wo.max_cpu_seconds = strtod(mcs, &end);
+    if (!end || *end || !(wo.max_cpu_seconds >= 0))
+      return usage_error("--max-cpu-seconds needs a number >= 0");
   }
   const char* rs = flag_value(argc, argv, "--resolve");
   if (rs) {

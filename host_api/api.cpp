@@ -17,6 +17,7 @@
 #include "stc/geom/pillow.h"
 #include "stc/geom/quality.h"
 #include "stc/geom/smooth.h"
+#include "stc/core/clock.h"
 #include "stc/core/status.h"
 #include "stc/dual/sheet_diagram.h"
 #include "stc/dual/stc.h"
@@ -531,18 +532,21 @@ double now_seconds() {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-// Forwards weave progress to the host and enforces the time limit.
+// Forwards weave progress to the host and enforces the time limits (the weaver checks them
+// between operations too; this catches them at the progress calls).
 struct ProgressBridge {
   stc_progress_fn host = nullptr;
   void* user = nullptr;
-  double deadline = 0;  // 0: none
-  bool timed_out = false;
+  stc::TimeLimit limit;  // max_seconds and max_cpu_seconds from the start of stc_weave
+  stc::TimeLimit::Hit timed_out = stc::TimeLimit::none;  // the limit that stopped the weave
+  size_t hexes = 0;      // the hexes of the last progress call
 };
 int progress_bridge(void* u, double fraction, size_t hexes) {
   ProgressBridge* b = static_cast<ProgressBridge*>(u);
-  if (b->deadline > 0 && now_seconds() > b->deadline) {
-    b->timed_out = true;
-    return 1;
+  b->hexes = hexes;
+  if (b->limit.set()) {
+    b->timed_out = b->limit.reached();
+    if (b->timed_out != stc::TimeLimit::none) return 1;
   }
   return b->host ? b->host(b->user, fraction, hexes) : 0;
 }
@@ -1113,7 +1117,7 @@ Status boundary_surface(const stc::Stc& s, const stc::Mesh& m, stc::Mesh& out, s
 // when no pillow is strictly better. always: po.layers layers without trials. m is scratch (the
 // caller rebuilds it from s).
 Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::BoundaryPillowOptions& po,
-                       const stc::WedgeOptions& wo, bool always, double deadline, stc::Mesh& m,
+                       const stc::WedgeOptions& wo, bool always, const stc::TimeLimit& limit, stc::Mesh& m,
                        PillowTrial& t, SmoothMemo*& memo, stc::Alloc& a, stc::Diag& d) {
   STC_TRY(stc::geom::boundary_shape(s, 0.2, t.shape, d));
   if (always) return stc::geom::pillow_boundary(s, po, wo, t.pillow, d);
@@ -1130,10 +1134,15 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   SmoothMemo* cur = make<SmoothMemo>(a);
   const auto smooth_trial = [&]() {
     const bool keep = cur && cur->before.xyz.copy_from(m.xyz) && cur->before.hexes.copy_from(m.hexes);
-    // The weave's time limit (deadline, 0: none) bounds the trials' smoothing too.
-    if (deadline > 0) {
-      so.max_seconds = deadline - now_seconds();
-      if (so.max_seconds <= 0) return d.fail(Status::limit_exceeded, "time limit reached before the boundary pillow's trials");
+    // The weave's time limits bound the trials' smoothing too.
+    if (limit.set()) {
+      const stc::TimeLimit::Hit h = limit.reached();
+      char what[64];
+      if (h != stc::TimeLimit::none)
+        return d.fail(Status::limit_exceeded, "%s reached before the boundary pillow's trials",
+                      limit.describe(h, what, sizeof what));
+      so.max_seconds = limit.wall_left();
+      so.max_cpu_seconds = limit.cpu_left();
     }
     const Status s2 = smooth_on_surface(m, input, so, r, a, d);
     if (s2 == Status::ok && keep && cur->after.copy_from(m.xyz)) {
@@ -1220,6 +1229,8 @@ void fill_weave_report(stc_weave_report& r, stc_weave_stage stage, const stc::We
   r.stage = stage;
   r.searches = wr.searches;
   r.seconds = wr.seconds;
+  // Not woven: the hexes made when a limit or a cancel stopped the weave (else 0).
+  r.hexes = wr.hexes;
   if (stage == STC_STAGE_NOT_WOVEN) return;
   r.volumes = wr.volumes;
   r.hexes = done ? mesh->hexes.size() : wr.hexes;
@@ -1252,6 +1263,8 @@ void fill_weave_report(stc_weave_report& r, stc_weave_stage stage, const stc::We
     r.wedge_hex[k] = rr.left[k].hex.idx();
     r.wedge_apex[k] = rr.left[k].apex.idx();
   }
+  r.invalid_steps_undone = rr.invalid_steps_undone;
+  r.invalid_finishes = rr.invalid_finishes;
   if (stage == STC_STAGE_WOVEN) return;
   r.degree2_formed = rr.degree2_found;
   r.degree2_removed = rr.degree2_removed;
@@ -1305,6 +1318,8 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   if (!has_mesh(ctx) || ctx->mesh->quads.empty())
     return fail(ctx, Status::no_mesh, "no quad surface loaded: load one with stc_load_surface or stc_read_mesh");
   if (o.max_seconds < 0) return fail(ctx, Status::invalid_argument, "max_seconds must be >= 0");
+  if (!(o.max_cpu_seconds >= 0))
+    return fail(ctx, Status::invalid_argument, "max_cpu_seconds must be >= 0");
   if (o.resolve < 0 || o.resolve > STC_RESOLVE_NONE)
     return finish(ctx, ctx->diag.fail(Status::invalid_argument, "stc_weave_options.resolve = %d is not an stc_resolve_strategy", o.resolve));
   if (o.boundary_pillow < 0 || o.boundary_pillow > STC_PILLOW_ALWAYS)
@@ -1315,13 +1330,14 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   ProgressBridge bridge;
   bridge.host = o.progress;
   bridge.user = o.progress_user;
-  if (o.max_seconds > 0) bridge.deadline = now_seconds() + o.max_seconds;
+  bridge.limit = stc::TimeLimit(o.max_seconds, o.max_cpu_seconds);
   stc::WeaveOptions wo;
   wo.progress = progress_bridge;
   wo.progress_user = &bridge;
   wo.max_steps = o.max_steps;
   wo.max_hexes = o.max_hexes;
   wo.max_seconds = o.max_seconds;
+  wo.max_cpu_seconds = o.max_cpu_seconds;
   wo.allow_wedges = o.allow_wedges != 0;
   wo.validate_each_step = o.validate_each_step != 0;
   stc::ResolveOptions ro;
@@ -1340,9 +1356,12 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
   Status st = (woven && m) ? Status::ok : ctx->diag.fail(Status::out_of_memory, "out of memory");
   stc_weave_stage stage = STC_STAGE_NOT_WOVEN;
   if (st == Status::ok) st = stc::weave(*ctx->mesh, wo, *woven, wr, ctx->diag);
-  if (st == Status::cancelled && bridge.timed_out)
-    st = ctx->diag.fail(Status::limit_exceeded, "time limit of %g s reached after %zu hexes",
-                        o.max_seconds, wr.hexes);
+  if (st == Status::cancelled && bridge.timed_out != stc::TimeLimit::none) {
+    char what[64];
+    wr.hexes = bridge.hexes;
+    st = ctx->diag.fail(Status::limit_exceeded, "%s reached after %zu hexes",
+                        bridge.limit.describe(bridge.timed_out, what, sizeof what), bridge.hexes);
+  }
   if (st == Status::ok) stage = STC_STAGE_WOVEN;
   if (st == Status::ok && wr.wedges > 0) {
     if (o.resolve == STC_RESOLVE_NONE) {
@@ -1358,7 +1377,9 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
       // whole weaves of cavities.
       stc::ResolveOptions kept = ro;
       kept.reweave_cavity = o.reweave_cavity != 0;
-      if (bridge.deadline > 0) kept.cavity_seconds = std::max(1e-3, bridge.deadline - now_seconds());
+      if (bridge.limit.max_seconds() > 0) kept.cavity_seconds = std::max(1e-3, bridge.limit.wall_left());
+      if (bridge.limit.max_cpu_seconds() > 0)
+        kept.cavity_cpu_seconds = std::max(1e-3, bridge.limit.cpu_left());
       st = stc::resolve_wedges(*woven, kept, rr, ctx->diag);
       if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }
@@ -1372,7 +1393,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
     stc::geom::BoundaryPillowOptions po;
     po.layers = o.pillow_layers > 0 ? (uint32_t)o.pillow_layers : 2u;
     st = boundary_pillow(*woven, rr.changes.empty() ? nullptr : ctx->mesh, po, ro.wedge,
-                         o.boundary_pillow == STC_PILLOW_ALWAYS, bridge.deadline, *m, pt, memo,
+                         o.boundary_pillow == STC_PILLOW_ALWAYS, bridge.limit, *m, pt, memo,
                          ctx->alloc, ctx->diag);
   }
   if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);

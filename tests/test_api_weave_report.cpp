@@ -205,3 +205,53 @@ TEST_CASE("weave report: cube_coarse's stuck knot is STC_STAGE_WOVEN, with the w
   stc_context_destroy(ctx);
 }
 #endif
+
+#ifdef NDEBUG
+// Release only: the preserving weave of c3_F14_00010 takes about 6 s of CPU here (its closings
+// tested in preserving mode, then the knot search and the restore), minutes under ASan.
+// Steps the validator refused are undone and are no failure: the report counts them.
+TEST_CASE("weave report: the validator's refusals of resolution steps are counted, those of the surface restore included") {
+  // c3_F14_00010 with preserve_surface: its one-at-a-time pass resolves both wedges changing
+  // the surface; restore_input_surface finds no way back from there, 7 of its steps refused by
+  // the validator and undone (before they were counted nowhere: the report said 0); then a
+  // knot search path (572 trials) whose surface the restore puts back is kept.
+  stc_context* ctx = load(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00010.obj");
+  if (!ctx) return;
+  stc_weave_options o = options();
+  o.preserve_surface = 1;
+  stc_weave_report r = dirty_report();
+  REQUIRE_MESSAGE(stc_weave(ctx, &o, &r) == STC_OK, std::string(stc_errmsg(ctx)));
+  CHECK(r.stage == STC_STAGE_DONE);
+  CHECK(r.surface_changed == 0);
+  CHECK(r.wedges_formed == 2);
+  CHECK(r.knot_searched == 1);
+  CHECK(r.knot_search_trials == 572);
+  CHECK(r.invalid_steps_undone == 7);
+  CHECK(r.invalid_finishes == 0);
+  // A caller whose report ends before the new fields gets the rest, and its bytes beyond are
+  // not written.
+  REQUIRE(stc_read_mesh(ctx, STC_SHARED_DIR "/surfaces/plantri/c3_F14_00010.obj", STC_FORMAT_AUTO) == STC_OK);
+  stc_weave_report old = dirty_report(offsetof(stc_weave_report, invalid_steps_undone));
+  REQUIRE(stc_weave(ctx, &o, &old) == STC_OK);
+  CHECK(old.knot_search_trials == 572);
+  const unsigned char* tail = reinterpret_cast<const unsigned char*>(&old) + offsetof(stc_weave_report, invalid_steps_undone);
+  size_t untouched = 0;
+  for (size_t k = 0; k < sizeof old - offsetof(stc_weave_report, invalid_steps_undone); ++k) untouched += tail[k] == 0xab;
+  CHECK(untouched == sizeof old - offsetof(stc_weave_report, invalid_steps_undone));
+  stc_context_destroy(ctx);
+
+  // c3_F14_00008 (default options): the one-at-a-time pass resolves both wedges, but the
+  // strict check refuses its end state (invariant 'face-digon': two faces of hex 1 and hex 5
+  // share two edges); a knot search path (4 trials) is kept.
+  ctx = load(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00008.obj");
+  if (!ctx) return;
+  r = dirty_report();
+  REQUIRE_MESSAGE(stc_weave(ctx, nullptr, &r) == STC_OK, std::string(stc_errmsg(ctx)));
+  CHECK(r.stage == STC_STAGE_DONE);
+  CHECK(r.knot_searched == 1);
+  CHECK(r.knot_search_trials == 4);
+  CHECK(r.invalid_steps_undone == 0);
+  CHECK(r.invalid_finishes == 1);
+  stc_context_destroy(ctx);
+}
+#endif

@@ -607,6 +607,31 @@ TEST_CASE("a time limit stops every phase: limit_exceeded, a finite mesh no wors
   CHECK(smooth_mesh(m, fixed, o, r, d) == Status::ok);
 }
 
+// SmoothOptions::max_cpu_seconds, the thread-CPU bound stc_weave passes beside the wall-clock
+// one: the same stop, its message naming the CPU limit.
+TEST_CASE("a CPU-time limit stops every phase: limit_exceeded, named as the CPU limit") {
+  Mesh m;
+  make_box(m, 8);
+  const Vec<uint8_t> fixed = boundary_fixed(m);
+  perturb(m, fixed, 0.45, 20240601);
+  Diag d;
+  SmoothOptions o;
+  o.laplacian_iterations = 20;
+  o.max_cpu_seconds = 1e-9;  // past before the first sweep ends
+  o.max_seconds = 1000;      // far beyond: not the one reached
+  SmoothReport r;
+  CHECK(smooth_mesh(m, fixed, o, r, d) == Status::limit_exceeded);
+  CHECK_MESSAGE(std::string(d.message()).find("stopped at its CPU time limit of 1e-09 s") != std::string::npos,
+                d.message());
+  CHECK(r.laplacian_iterations <= 1);
+  CHECK(r.iterations <= 1);
+  CHECK(r.global_untangles == 0);
+  CHECK(r.inverted_after <= r.inverted_before);
+  o.max_cpu_seconds = -1;
+  CHECK(smooth_mesh(m, fixed, o, r, d) == Status::invalid_argument);
+  CHECK(std::string(d.message()).find("max_cpu_seconds") != std::string::npos);
+}
+
 TEST_CASE("boundary nodes marked 2 slide on the given surface and untangle what fixing them cannot") {
   // A 4^3 box whose top-face node (1,1,4) was pushed along the face past its neighbour at
   // (2,1,4): the hexes under it fold. Kept fixed, the node keeps them folded whatever the

@@ -21,6 +21,18 @@ if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/.
   add_test(NAME cli_weave_json_failure
     COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/none.exo && if \"$1\" weave \"$2\" -o cli-weave/none.exo --resolve none --json > cli-weave/none.json 2> cli-weave/none.err; then exit 1; fi; test ! -e cli-weave/none.exo && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_ERROR_UNSUPPORTED\" and d[\"stage\"]==\"resolve\" and d[\"hexes\"]==3 and d[\"nodes\"]==12 and d[\"sheets\"]==2 and d[\"wedges_formed\"]==2 and d[\"steps\"]==6 and r[\"wedges_collapsed\"]+r[\"wedges_driven\"]+r[\"wedges_met\"]==0 and not r[\"knot_searched\"] and r[\"wedges\"]==[{\"hex\": 2, \"apex\": 10}, {\"hex\": 3, \"apex\": 2}], d' cli-weave/none.json"
             cli_weave_json_failure $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
+  # --max-cpu-seconds far below the need (sphere_fine's weave takes seconds of CPU), with a
+  # wall-clock limit far beyond it: LIMIT_EXCEEDED, exit 1, no file, the JSON naming the CPU
+  # limit and the hexes made until then; a negative limit is a usage error.
+  add_test(NAME cli_weave_cpu_limit
+    COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/cpu.exo && if \"$1\" weave \"$2\" -o cli-weave/cpu.exo --max-cpu-seconds 0.001 --max-seconds 1000 --json > cli-weave/cpu.json 2> cli-weave/cpu.err; then exit 1; fi; test ! -e cli-weave/cpu.exo && grep -q 'CPU time limit of 0.001 s reached after' cli-weave/cpu.err && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"status\"]==\"STC_ERROR_LIMIT_EXCEEDED\" and d[\"stage\"]==\"weave\" and d[\"message\"].startswith(\"CPU time limit of 0.001 s reached after %d hexes\" % d[\"hexes\"]), d' cli-weave/cpu.json && if \"$1\" weave \"$2\" -o cli-weave/cpu.exo --max-cpu-seconds -1 2> cli-weave/cpu.err; then exit 1; fi; grep -q 'max-cpu-seconds needs a number' cli-weave/cpu.err"
+            cli_weave_cpu_limit $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/gmsh/sphere_fine.obj)
+  # The validator's refusals in the JSON's resolution object: c3_F14_00008's one-at-a-time
+  # resolution ends in a state the strict check refuses (one invalid finish); a knot search
+  # path is kept.
+  add_test(NAME cli_weave_json_invalid_finish
+    COMMAND sh -c "mkdir -p cli-weave && \"$1\" weave \"$2\" -o cli-weave/f8.exo --force --json --no-smooth > cli-weave/f8.json && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); r=d[\"resolution\"]; assert d[\"status\"]==\"STC_OK\" and r[\"invalid_finishes\"]==1 and r[\"invalid_steps_undone\"]==0 and r[\"knot_searched\"], d' cli-weave/f8.json"
+            cli_weave_json_invalid_finish $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F14_00008.obj)
 endif()
 # The fuzz targets' committed corpora (seeds and crash regressions, fuzz/corpus/*) replayed by a
 # plain main() in the ordinary suite: under ASan/UBSan in CI's sanitizer build.

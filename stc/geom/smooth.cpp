@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "stc/core/clock.h"
 #include "stc/core/hex_table.h"
 #include "stc/geom/untangle.h"
 
@@ -852,11 +853,16 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   STC_TRY(check_input(m, fixed, d));
   if (!(o.max_seconds >= 0))
     return d.fail(Status::invalid_argument, "smoothing max_seconds %g must be >= 0", o.max_seconds);
-  // SmoothOptions::max_seconds: every loop stops once it is past; the call then fails.
-  bool timed_out = false;
+  if (!(o.max_cpu_seconds >= 0))
+    return d.fail(Status::invalid_argument, "smoothing max_cpu_seconds %g must be >= 0",
+                  o.max_cpu_seconds);
+  // SmoothOptions::max_seconds and max_cpu_seconds: every loop stops once one is past; the
+  // call then fails.
+  const TimeLimit limit(o.max_seconds, o.max_cpu_seconds);
+  TimeLimit::Hit timed_out = TimeLimit::none;
   const auto over = [&]() {
-    if (!timed_out && o.max_seconds > 0 && seconds_since(t0) > o.max_seconds) timed_out = true;
-    return timed_out;
+    if (timed_out == TimeLimit::none && limit.set()) timed_out = limit.reached();
+    return timed_out != TimeLimit::none;
   };
   if (!(o.tolerance >= 0) || !(o.untangle_epsilon > 0) || !(o.flat_epsilon >= 0))
     return d.fail(Status::invalid_argument,
@@ -1113,10 +1119,12 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   r.min_sj_after = r.after.min;
   r.inverted_after = r.after.inverted;
   r.seconds = seconds_since(t0);
-  if (timed_out)
+  if (timed_out != TimeLimit::none) {
+    char what[64];
     return d.fail(Status::limit_exceeded,
-                  "smoothing stopped at its time limit of %g s (the best state so far is kept)",
-                  o.max_seconds);
+                  "smoothing stopped at its %s (the best state so far is kept)",
+                  limit.describe(timed_out, what, sizeof what));
+  }
   return Status::ok;
 }
 

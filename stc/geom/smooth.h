@@ -53,6 +53,9 @@ struct SmoothOptions {
   // left in the mesh and the call fails limit_exceeded (stc_weave passes what is left of its
   // max_seconds, so a time limit bounds the pillow trials' smoothing too).
   double max_seconds = 0;
+  // The same bound in the calling thread's CPU seconds (stc/core/clock.h; 0: none); both may
+  // be set, the first reached stops the call and its message says which.
+  double max_cpu_seconds = 0;
   // Stop a phase when no node moved more than tolerance times its mean edge length in a sweep.
   double tolerance = 1e-3;
   bool keep_min_quality = true;

@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include "stc/check/check.h"
+#include "stc/core/clock.h"
 #include "stc/core/hex_table.h"
 #include "stc/weave/folds.h"
 #include "stc/weave/surface_check.h"
@@ -403,9 +404,8 @@ class FrontSearch {
     bool partial_val2 = false;
     // States with a dead pair (dead_pair) are not expanded.
     bool prune_dead = false;
-    // Wall-clock end of the search (time_point::max(): none); reaching it stops the search
-    // with *timed_out set.
-    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+    // The weave's time limits (null: none); reaching one stops the search with timed_out set.
+    const TimeLimit* limit = nullptr;
   };
   bool timed_out = false;
   uint32_t best_partial = kNone;  // run_lazy: state of the smallest front taken, or kNone
@@ -432,7 +432,8 @@ class FrontSearch {
   template <class Later>
   bool take(const Limits& lim, const Later& later, size_t expanded, uint32_t* s) {
     if (heap_.empty() || expanded >= lim.budget || expanded >= stop_at_) return false;
-    if ((expanded & 15) == 0 && std::chrono::steady_clock::now() > lim.deadline) {
+    if ((expanded & 15) == 0 && lim.limit && lim.limit->set() &&
+        lim.limit->reached() != TimeLimit::none) {
       timed_out = true;
       return false;
     }
@@ -782,12 +783,18 @@ class Weaver {
   Status restore_volume(uint32_t c, uint32_t h0);
   Status drop_volume(uint32_t c, size_t h0);
   Status finish();
+  // The stop at a time limit that has passed: the message says which, and the report keeps
+  // the hexes made.
   Status time_limit() {
-    return d_.fail(Status::limit_exceeded,
-                   "time limit of %g s reached after %zu hexes with %zu front quads left",
-                   opt_.max_seconds, out_.hex_nodes.size(), front_.num_front_quads());
+    const TimeLimit::Hit h = limit_.reached();
+    char what[64];
+    rep_.hexes = out_.hex_nodes.size();
+    return d_.fail(Status::limit_exceeded, "%s reached after %zu hexes with %zu front quads left",
+                   limit_.describe(h == TimeLimit::none ? TimeLimit::wall : h, what, sizeof what),
+                   out_.hex_nodes.size(), front_.num_front_quads());
   }
-  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  bool past_limit() const { return limit_.set() && limit_.reached() != TimeLimit::none; }
+  TimeLimit limit_;  // WeaveOptions::max_seconds and max_cpu_seconds, from the start of run()
 
   const Mesh& m_;
   const WeaveOptions& opt_;
@@ -861,9 +868,11 @@ Status Weaver::progress(bool force) {
   const size_t hexes = out_.hex_nodes.size();
   double frac = double(hexes) / estimate_;
   frac = frac > 0.99 ? 0.99 : frac;
-  if (opt_.progress(opt_.progress_user, frac, hexes) != 0)
+  if (opt_.progress(opt_.progress_user, frac, hexes) != 0) {
+    rep_.hexes = hexes;
     return d_.fail(Status::cancelled, "weave cancelled by the progress callback at %zu hexes",
                    hexes);
+  }
   return Status::ok;
 }
 
@@ -893,10 +902,12 @@ Status Weaver::step(Op op) {
               op_name(op.kind), op.dart, (unsigned long long)steps_, out_.hex_nodes.size(),
               front_.num_front_quads());
   }
-  if ((steps_ & 15) == 0 && std::chrono::steady_clock::now() > deadline_) return time_limit();
-  if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes)
+  if ((steps_ & 15) == 0 && past_limit()) return time_limit();
+  if (opt_.max_hexes && out_.hex_nodes.size() > opt_.max_hexes) {
+    rep_.hexes = out_.hex_nodes.size();
     return d_.fail(Status::limit_exceeded, "the weave needs more than max_hexes = %zu hexes",
                    opt_.max_hexes);
+  }
   if (opt_.validate_each_step) {
     Status s = front_.validate(d_);
     if (s != Status::ok) {
@@ -1166,7 +1177,7 @@ Status Weaver::search_close(bool wedges, bool* found, bool lazy) {
   lim.partial_val2 = fill_way_;
   lim.prune_dead = fill_way_;
   size_t expanded = 0;
-  lim.deadline = deadline_;
+  lim.limit = &limit_;
   search_.judge = ClosingJudge{};
   if (search_frozen_) {
     // A component's closing leaves the others: rated only for the faces it makes (one on a
@@ -1941,9 +1952,7 @@ Status Weaver::finish() {
 }
 
 Status Weaver::run() {
-  if (opt_.max_seconds > 0)
-    deadline_ = std::chrono::steady_clock::now() +
-                std::chrono::microseconds(int64_t(opt_.max_seconds * 1e6));
+  limit_ = TimeLimit(opt_.max_seconds, opt_.max_cpu_seconds);
   STC_TRY(check_surface(m_, info_, d_));
   out_.clear();
   if (!out_.node_xyz.copy_from(m_.xyz) || !out_.quad_nodes.copy_from(m_.quads) ||

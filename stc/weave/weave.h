@@ -29,6 +29,10 @@ struct WeaveOptions {
   // Bound on wall-clock seconds of the whole weave (0: none), checked between operations and
   // between the states of a search. Reaching it is limit_exceeded.
   double max_seconds = 0;
+  // The same bound in the calling thread's CPU seconds (stc/core/clock.h; 0: none): a result
+  // that does not depend on the machine's load. Both may be set; the first reached ends the
+  // weave, its message saying which ("time limit" or "CPU time limit").
+  double max_cpu_seconds = 0;
   // Form wedges (a whisker glued to itself, Section 4) when no other operation is valid.
   bool allow_wedges = true;
   // Budget of front states the look-ahead search may visit per stuck volume (0: no search).
@@ -105,6 +109,8 @@ struct WeaveOptions {
 struct WeaveReport {
   explicit WeaveReport(Alloc& a = default_alloc()) : wedge_records(a) {}
   size_t volumes = 0;
+  // The hexes of the result; after a stop by a limit (time, CPU time, max_hexes) or a cancel,
+  // the hexes made until then (the figure the message gives).
   size_t hexes = 0;
   size_t nodes = 0;          // all nodes of the result (surface and interior)
   size_t chords = 0, open_chords = 0, blind_chords = 0;

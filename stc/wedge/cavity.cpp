@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "stc/check/check.h"
+#include "stc/core/clock.h"
 #include "stc/core/union_find.h"
 #include "stc/geom/mesh_check.h"
 #include "stc/weave/weave.h"
@@ -363,6 +364,7 @@ Status weave_cavity(const Stc& s, const Cavity& cav, const CavityOptions& o, Stc
   inner.reweave_cavity = false;  // no cavity inside a cavity
   WeaveOptions wo;
   wo.max_seconds = o.max_seconds;
+  wo.max_cpu_seconds = o.max_cpu_seconds;
   wo.max_steps = o.max_steps;
   WeaveReport wr(s.alloc());
   // The plain weave first (its first closing, in about a second on these sizes); only when its
@@ -495,6 +497,7 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
   STC_TRY(before.save(s, d));
   const uint32_t rings = std::min(o.max_rings + 1, CavityReport::kMaxTries);
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = o.total_cpu_seconds > 0 ? thread_cpu_seconds() : 0;
   for (uint32_t ring = 0; ring < rings; ++ring) {
     CavityOptions oi = o;
     if (o.total_seconds > 0) {
@@ -502,6 +505,11 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
           o.total_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (left <= 0) break;
       if (oi.max_seconds <= 0 || left < oi.max_seconds) oi.max_seconds = left;
+    }
+    if (o.total_cpu_seconds > 0) {
+      const double left = o.total_cpu_seconds - (thread_cpu_seconds() - cpu0);
+      if (left <= 0) break;
+      if (oi.max_cpu_seconds <= 0 || left < oi.max_cpu_seconds) oi.max_cpu_seconds = left;
     }
     CavityTry& t = r.tried[r.tries++];
     t.ring = ring;

@@ -26,6 +26,9 @@ struct CavityOptions {
   // Wall-clock bound of all the tries together (0: none): a host's time limit. Each weave gets
   // what is left (or max_seconds when smaller); when nothing is left the tries stop.
   double total_seconds = 0;
+  // The same two bounds in the calling thread's CPU seconds (stc/core/clock.h; 0: none).
+  double max_cpu_seconds = 0;
+  double total_cpu_seconds = 0;
   // When the plain weave's wedges do not resolve keeping the surface: weave again testing its
   // closings with surface-preserving resolution (WeaveOptions::resolve).
   bool trial_weave = true;

@@ -600,6 +600,8 @@ class KnotSearch {
           Diag rwhy;
           const Status rs = restore_input_surface(s_, cx_.original->quad_nodes(), cx_.input_nodes,
                                                   cx_.original->node_xyz(), *cx_.wo, ro, rr, rwhy);
+          r_.invalid_steps_undone += rr.invalid_steps_undone;
+          r_.invalid_finishes += rr.invalid_finishes;
           if (rs == Status::out_of_memory) return d.fail(rs, "%s", rwhy.message());
           if (rs == Status::ok) {
             why.clear();
@@ -750,6 +752,8 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     Diag why;
     const Status rs = restore_input_surface(s, original.quad_nodes(), cx.input_nodes,
                                             original.node_xyz(), wo, ro, rr, why);
+    r.invalid_steps_undone += rr.invalid_steps_undone;
+    r.invalid_finishes += rr.invalid_finishes;
     if (rs == Status::out_of_memory) {
       STC_TRY(restore_original());
       return d.fail(rs, "%s", why.message());
@@ -806,6 +810,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   if (o.reweave_cavity && r.wedges > 0) {  // the last resort (cavity.h); keeps the surface
     CavityOptions co;
     co.total_seconds = o.cavity_seconds;
+    co.total_cpu_seconds = o.cavity_cpu_seconds;
     CavityReport cr;
     Diag cd;
     const Status cs = reweave_cavity(s, co, cr, cd);

@@ -361,6 +361,7 @@ class Restorer {
       s1 = collapse_face(s_, s_.quad_link[qid], st.k, wo_, step, why);
     }
     if (s1 == Status::out_of_memory) return d.fail(s1, "%s", why.message());
+    if (s1 == Status::invalid_stc) ++r_.invalid_steps_undone;  // refused by the validator, undone
     if (s1 != Status::ok) return Status::ok;
     *made = true;
     ++starts_ok_;
@@ -393,6 +394,7 @@ class Restorer {
       const Status s1 = apply_start(st, &made, why);
       if (s1 == Status::out_of_memory) return d.fail(s1, "%s", why.message());
       if (!made) continue;
+      if (s1 == Status::invalid_stc) ++r_.invalid_steps_undone;  // its relabelling, undone below
       if (s1 == Status::ok) {
         // Iteratively deepened, so that the shortest path from a start is found first.
         cut_off_ = true;
@@ -432,6 +434,7 @@ class Restorer {
       Diag why;
       const Status st = relabel(why);
       if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      if (st == Status::invalid_stc) ++r_.invalid_steps_undone;  // the caller undoes it
       if (st != Status::ok) return Status::ok;
       ++leaves_;
       const uint32_t c = changes();
@@ -463,6 +466,7 @@ class Restorer {
     bool any = false;
     const auto descend = [&](Status st, bool next_second, Mode next, Diag& why) -> Status {
       if (st == Status::out_of_memory) return d.fail(st, "%s", why.message());
+      if (st == Status::invalid_stc) ++r_.invalid_steps_undone;
       if (st != Status::ok) return Status::ok;  // refused or undone: nothing changed
       any = true;
       STC_TRY(expand(depth + 1, limit, next_second, next, ok, d));
@@ -672,6 +676,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
     const Status sp = pillow_hexes(s, all.data(), all.size(), wo, step, why);
     ++r.trials;
     if (sp == Status::out_of_memory) return d.fail(sp, "%s", why.message());
+    if (sp == Status::invalid_stc) ++r.invalid_steps_undone;
     if (sp == Status::ok) {
       const uint32_t used = r.trials;
       st = rs.attempt(o.max_trials > used ? o.max_trials - used : 0, &done, d);
@@ -704,6 +709,7 @@ Status restore_input_surface(Stc& s, const IdVec<QuadId, Quad4>& input_quads, ui
   if (wo.validate) {
     Status cs = check_wedge_state(s, d);
     if (cs != Status::ok) {
+      if (cs == Status::invalid_stc) ++r.invalid_finishes;
       Diag scratch;
       (void)original.restore(s, scratch);
       return cs;

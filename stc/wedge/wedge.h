@@ -500,6 +500,7 @@ struct ResolveOptions {
   // replaced by a wedge-free weave of the cavity they fill (the input surface is kept).
   bool reweave_cavity = false;
   double cavity_seconds = 0;  // its CavityOptions::total_seconds (a host's time limit)
+  double cavity_cpu_seconds = 0;  // its CavityOptions::total_cpu_seconds (a host's CPU limit)
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
@@ -537,9 +538,11 @@ struct ResolutionReport : ResolutionCounts {
   // nodes the operations had moved, restored exactly; other boundary nodes, projected.
   uint32_t surface_nodes_restored = 0, surface_nodes_placed = 0;
   // Steps the validator refused (a primitive's invalid_stc: the step undone, the next choice
-  // tried), over the whole call, the knot search's undone paths included; and resolutions whose
-  // end state (no wedge left) the final strict check refused (undone likewise). Neither is an
-  // error of the call: when no valid way is found it fails wedge_stuck, never invalid_stc.
+  // tried), over the whole call, the knot search's undone paths and restore_input_surface's
+  // steps (preserve_surface) included; and resolutions whose end state (no wedge left) the
+  // final strict check refused, or whose restored surface restore_input_surface's final check
+  // refused (undone likewise). Neither is an error of the call: when no valid way is found it
+  // fails wedge_stuck, never invalid_stc.
   uint32_t invalid_steps_undone = 0;
   uint32_t invalid_finishes = 0;
   bool searched = false;         // one at a time failed and the knot search ran
@@ -673,6 +676,11 @@ struct RestoreReport {
   uint32_t longest_path = 0;     // most steps of a restoring wedge path
   uint32_t relabels = 0;         // new nodes given the unused id of an input node
   bool pillowed = false;         // the kept attempt started from a pillow of the volume
+  // Steps (starts, wedge moves, relabellings, the pillow of the volume) the validator refused,
+  // each undone and the next choice tried; and restored states the final check refused (then
+  // the call fails with s as it was). resolve_wedges adds both to its own figures.
+  uint32_t invalid_steps_undone = 0;
+  uint32_t invalid_finishes = 0;
 };
 
 // Restores the input surface of a wedge-free STC s whose boundary differs from `input_quads`

@@ -50,7 +50,8 @@ typedef struct stc_weave_options {
   void* progress_user;     /* passed to progress, never dereferenced by stc */
   uint64_t max_steps;      /* bound on weaving operations; 0: automatic (never endless) */
   size_t max_hexes;        /* 0: none; beyond it STC_ERROR_LIMIT_EXCEEDED */
-  double max_seconds;      /* 0: none; beyond it STC_ERROR_LIMIT_EXCEEDED */
+  double max_seconds;      /* wall-clock seconds of the call (0: none): beyond them
+                              STC_ERROR_LIMIT_EXCEEDED; see also max_cpu_seconds */
   int allow_wedges;        /* 1 (default when options is NULL): form wedges at self-intersecting
                               chords (Section 4 of the paper); 0: fail instead */
   int validate_each_step;  /* 1: run the STC validator after every operation (slow; for tests) */
@@ -69,13 +70,27 @@ typedef struct stc_weave_options {
                               them are replaced by a wedge-free weave of the cavity they fill
                               (the input surface is kept); 0 (default): off. Not used for the
                               closings the weave tests. */
+  /* Added after 0.2 (a CPU-time limit); a caller whose struct_size ends before it gets none. */
+  double max_cpu_seconds;  /* CPU seconds of the calling thread (0: none), counted from the
+                              start of the call: beyond them STC_ERROR_LIMIT_EXCEEDED. Bounds
+                              what max_seconds bounds (the weave and its searches, the boundary
+                              pillow's trials, the cavity re-weave). Thread CPU time
+                              (CLOCK_THREAD_CPUTIME_ID), not process CPU time: stc_weave runs on
+                              the calling thread only, so this is its own work, unchanged by the
+                              machine's load or by the host's other threads (the progress
+                              callback runs on that thread and counts). Both limits may be set:
+                              the first reached ends the call, its message saying which ("time
+                              limit of S s" or "CPU time limit of S s"). */
 } stc_weave_options;
 
 /* How far an stc_weave call got (stc_weave_report.stage): which fields of the report hold
  * figures after a failure. */
 typedef enum stc_weave_stage {
   STC_STAGE_NOT_WOVEN = 0, /* failed before the STC was complete (options, the surface checks,
-                              weaving, the time limit, a cancel): only searches and seconds */
+                              weaving, a time limit, a cancel): only searches and seconds, and,
+                              after a limit (time, CPU time, max_hexes) or a cancel stopped
+                              the weave, hexes: those made until then, the figure the message
+                              gives */
   STC_STAGE_WOVEN = 1,     /* woven, then the wedge resolution failed (or was not allowed, with
                               STC_RESOLVE_NONE): the weave's figures, those of the woven STC with
                               its wedges (volumes .. seconds), and the resolution's so far */
@@ -150,6 +165,16 @@ typedef struct stc_weave_report {
   size_t wedges_left;
   uint32_t wedge_hex[STC_WEAVE_REPORT_WEDGES];
   uint32_t wedge_apex[STC_WEAVE_REPORT_WEDGES];
+  /* Added after 0.2 (the validator's refusals); a caller whose struct_size ends before them
+   * gets none. Every resolution step is validated (the STC invariants); a step the validator
+   * refuses is undone and the next choice tried, which is no failure of the call. Over the
+   * resolution of the closing kept (not the weave's trials of other closings), from stage
+   * STC_STAGE_WOVEN on. */
+  size_t invalid_steps_undone; /* steps refused and undone: the one-at-a-time pass, the knot
+                                  search, and, with preserve_surface, the restoring of the
+                                  input surface */
+  size_t invalid_finishes;     /* resolutions whose end state (no wedge left, or the restored
+                                  input surface) the final check refused, undone likewise */
 } stc_weave_report;
 
 /* Weaves the current mesh's quads (loaded by stc_load_surface or stc_read_mesh) into a complete

@@ -1,0 +1,215 @@
+// stc_weave stopped by a limit or a cancel: the message's hex count is the report's (the hexes
+// made until then), and the CPU-time limit (stc_weave_options.max_cpu_seconds) beside the
+// wall-clock one, each named by its message. No case asserts a timing: the limits are far below
+// any real run's need, or the progress callback passes them on purpose before the next check.
+#include <doctest/doctest.h>
+
+#include <time.h>
+
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "stc/stc.h"
+#include "tests/support/weave_surfaces.h"
+
+namespace {
+
+stc_context* box_context(int n) {
+  stc::Mesh mesh;
+  weave_test::make_box_surface(n, n, n, mesh);
+  std::vector<double> xyz;
+  std::vector<uint32_t> quads;
+  for (stc::NodeId v : mesh.xyz.ids()) xyz.insert(xyz.end(), {mesh.xyz[v].x, mesh.xyz[v].y, mesh.xyz[v].z});
+  for (stc::QuadId q : mesh.quads.ids())
+    for (int i = 0; i < 4; ++i) quads.push_back(mesh.quads[q].n[i].idx());
+  stc_context* ctx = nullptr;
+  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
+  REQUIRE(stc_load_surface(ctx, xyz.size() / 3, xyz.data(), quads.size() / 4, quads.data()) == STC_OK);
+  return ctx;
+}
+
+stc_weave_options options() {
+  stc_weave_options o;
+  memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  o.allow_wedges = 1;
+  return o;
+}
+
+stc_weave_report fresh_report() {
+  stc_weave_report r;
+  memset(&r, 0xab, sizeof r);
+  r.struct_size = sizeof r;
+  return r;
+}
+
+// The number after `before` in the message, or -1 when `before` is not in it.
+long number_after(const std::string& msg, const std::string& before) {
+  const size_t at = msg.find(before);
+  if (at == std::string::npos) return -1;
+  return strtol(msg.c_str() + at + before.size(), nullptr, 10);
+}
+
+double clock_seconds(clockid_t id) {
+  struct timespec ts;
+  clock_gettime(id, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// A progress callback that, at its first call with hexes, cancels (cancel) or spends `spin`
+// seconds of the clock `id` (so that a limit below that has passed when the weave goes on).
+struct Stop {
+  bool cancel = false;
+  clockid_t id = CLOCK_MONOTONIC;
+  double spin = 0;
+  size_t first_hexes = 0;  // the hexes of that call (0: none came)
+};
+int stop_cb(void* u, double, size_t hexes) {
+  Stop* s = static_cast<Stop*>(u);
+  if (hexes == 0 || s->first_hexes) return 0;
+  s->first_hexes = hexes;
+  if (s->cancel) return 1;
+  const double t0 = clock_seconds(s->id);
+  volatile double x = 0;
+  while (clock_seconds(s->id) - t0 < s->spin) x = x + 1;
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("weave stops: a cancel at the first progress call with hexes gives those hexes in the message and the report") {
+  stc_context* ctx = box_context(10);
+  Stop stop;
+  stop.cancel = true;
+  stc_weave_options o = options();
+  o.progress = stop_cb;
+  o.progress_user = &stop;
+  stc_weave_report r = fresh_report();
+  REQUIRE(stc_weave(ctx, &o, &r) == STC_ERROR_CANCELLED);
+  const std::string msg = stc_errmsg(ctx);
+  CAPTURE(msg);
+  REQUIRE(stop.first_hexes > 0);
+  CHECK(number_after(msg, "cancelled by the progress callback at ") == (long)stop.first_hexes);
+  CHECK(r.stage == STC_STAGE_NOT_WOVEN);
+  CHECK(r.hexes == stop.first_hexes);
+  CHECK(r.chords == 0);  // nothing else of a woven STC
+  CHECK(r.invalid_steps_undone == 0);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave stops: a wall-clock limit passed after progress was reported names the hexes made, as the report does") {
+  stc_context* ctx = box_context(20);
+  Stop stop;
+  stop.id = CLOCK_MONOTONIC;
+  stop.spin = 0.6;
+  stc_weave_options o = options();
+  o.max_seconds = 0.5;
+  o.progress = stop_cb;
+  o.progress_user = &stop;
+  stc_weave_report r = fresh_report();
+  const stc_status s = stc_weave(ctx, &o, &r);
+  const std::string msg = stc_errmsg(ctx);
+  CAPTURE(msg);
+  if (s != STC_ERROR_LIMIT_EXCEEDED || stop.first_hexes == 0) {
+    // Only when the limit passed before the first progress call with hexes (a machine so
+    // loaded that the surface checks took half a second).
+    MESSAGE("skipped: the limit did not hit after progress was reported: " << msg);
+    stc_context_destroy(ctx);
+    return;
+  }
+  const long n = number_after(msg, "time limit of 0.5 s reached after ");
+  CHECK(msg.find("CPU") == std::string::npos);
+  CHECK(n >= (long)stop.first_hexes);
+  CHECK(n > 0);
+  CHECK(r.stage == STC_STAGE_NOT_WOVEN);
+  CHECK((long)r.hexes == n);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave stops: max_cpu_seconds far below the need is LIMIT_EXCEEDED, the message naming the CPU limit and the hexes") {
+  // A 60^3 box needs about 0.6 s of CPU in Release; 5 ms stops it in the weave.
+  stc_context* ctx = box_context(60);
+  stc_weave_options o = options();
+  o.max_cpu_seconds = 0.005;
+  stc_weave_report r = fresh_report();
+  CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
+  std::string msg = stc_errmsg(ctx);
+  CAPTURE(msg);
+  const long n = number_after(msg, "CPU time limit of 0.005 s reached after ");
+  CHECK(n >= 0);
+  CHECK(r.stage == STC_STAGE_NOT_WOVEN);
+  CHECK((long)r.hexes == n);
+  // With a wall-clock limit far beyond: the CPU limit is still the one reached.
+  o.max_seconds = 1000;
+  r = fresh_report();
+  CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
+  msg = stc_errmsg(ctx);
+  CHECK(number_after(msg, "CPU time limit of 0.005 s reached after ") == (long)r.hexes);
+  // The other way round: the wall-clock limit, named without "CPU".
+  o.max_seconds = 0.005;
+  o.max_cpu_seconds = 1000;
+  r = fresh_report();
+  CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
+  msg = stc_errmsg(ctx);
+  CHECK(msg.find("CPU") == std::string::npos);
+  CHECK(number_after(msg, "time limit of 0.005 s reached after ") == (long)r.hexes);
+  // A negative limit is a bad option.
+  o.max_seconds = 0;
+  o.max_cpu_seconds = -1;
+  CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(stc_errmsg(ctx)).find("max_cpu_seconds") != std::string::npos);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave stops: a CPU limit spent by the progress callback ends the weave after the hexes it saw") {
+  // The callback runs on the weaving thread: its CPU counts.
+  stc_context* ctx = box_context(20);
+  Stop stop;
+  stop.id = CLOCK_THREAD_CPUTIME_ID;
+  stop.spin = 0.3;
+  stc_weave_options o = options();
+  o.max_cpu_seconds = 0.25;
+  o.progress = stop_cb;
+  o.progress_user = &stop;
+  stc_weave_report r = fresh_report();
+  const stc_status s = stc_weave(ctx, &o, &r);
+  const std::string msg = stc_errmsg(ctx);
+  CAPTURE(msg);
+  if (s != STC_ERROR_LIMIT_EXCEEDED || stop.first_hexes == 0) {
+    MESSAGE("skipped: the limit did not hit after progress was reported: " << msg);
+    stc_context_destroy(ctx);
+    return;
+  }
+  const long n = number_after(msg, "CPU time limit of 0.25 s reached after ");
+  CHECK(n >= (long)stop.first_hexes);
+  CHECK((long)r.hexes == n);
+  stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave stops: a caller whose options end before max_cpu_seconds gets no CPU limit") {
+  stc_context* ctx = box_context(4);
+  stc_weave_options o;
+  memset(&o, 0xff, sizeof o);  // max_cpu_seconds would be NaN, refused if it were read
+  o.struct_size = offsetof(stc_weave_options, max_cpu_seconds);
+  o.progress = nullptr;
+  o.progress_user = nullptr;
+  o.max_steps = 0;
+  o.max_hexes = 0;
+  o.max_seconds = 0;
+  o.allow_wedges = 1;
+  o.validate_each_step = 1;
+  o.resolve = 0;
+  o.preserve_surface = 0;
+  o.boundary_pillow = 0;
+  o.pillow_layers = 0;
+  o.reweave_cavity = 0;
+  stc_weave_report r = fresh_report();
+  CHECK_MESSAGE(stc_weave(ctx, &o, &r) == STC_OK, std::string(stc_errmsg(ctx)));
+  CHECK(r.hexes == 64);
+  CHECK(r.invalid_steps_undone == 0);
+  CHECK(r.invalid_finishes == 0);
+  stc_context_destroy(ctx);
+}
