@@ -307,10 +307,12 @@ static void json_weave_figures(const stc_weave_report* wr) {
   printf(", \"volumes\": %zu, \"hexes\": %zu, \"nodes\": %zu, "
          "\"chords\": %zu, \"open_chords\": %zu, \"blind_chords\": %zu, \"sheets\": %zu, "
          "\"seams\": %zu, \"merges\": %zu, \"wedges_formed\": %zu, \"blind_created\": %zu, "
-         "\"steps\": %zu, \"searches\": %zu, \"weave_seconds\": %.6f",
+         "\"steps\": %zu, \"searches\": %zu, \"closings_tested\": %zu, "
+         "\"closings_resolved\": %zu, \"closings_invalid\": %zu, \"weave_seconds\": %.6f",
          wr->volumes, wr->hexes, wr->nodes, wr->chords, wr->open_chords, wr->blind_chords,
          wr->sheets, wr->seams, wr->merges, wr->wedges_formed, wr->blind_created, wr->steps,
-         wr->searches, wr->seconds);
+         wr->searches, wr->closings_tested, wr->closings_resolved, wr->closings_invalid,
+         wr->seconds);
 }
 
 /* The resolution's counts: the first members of the "resolution" object. */
@@ -352,8 +354,10 @@ static void json_weave_failure(stc_context* ctx, const char* in, const char* sta
   json_string(stc_errmsg(ctx));
   if (wr->stage == STC_STAGE_NOT_WOVEN) {
     /* hexes: those made when a limit or a cancel stopped the weave (else 0) */
-    printf(", \"hexes\": %zu, \"searches\": %zu, \"weave_seconds\": %.6f", wr->hexes,
-           wr->searches, wr->seconds);
+    printf(", \"hexes\": %zu, \"searches\": %zu, \"closings_tested\": %zu, "
+           "\"closings_resolved\": %zu, \"closings_invalid\": %zu, \"weave_seconds\": %.6f",
+           wr->hexes, wr->searches, wr->closings_tested, wr->closings_resolved,
+           wr->closings_invalid, wr->seconds);
   } else {
     json_weave_figures(wr);
     printf(", \"resolution\": {");

@@ -1228,6 +1228,9 @@ void fill_weave_report(stc_weave_report& r, stc_weave_stage stage, const stc::We
                        const stc::Mesh* mesh, const stc::Stc* done) {
   r.stage = stage;
   r.searches = wr.searches;
+  r.closings_tested = wr.closings_tested;
+  r.closings_resolved = wr.closings_resolved;
+  r.closings_invalid = wr.closings_invalid;
   r.seconds = wr.seconds;
   // Not woven: the hexes made when a limit or a cancel stopped the weave (else 0).
   r.hexes = wr.hexes;

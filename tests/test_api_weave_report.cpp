@@ -192,6 +192,10 @@ TEST_CASE("weave report: cube_coarse's stuck knot is STC_STAGE_WOVEN, with the w
   CHECK(r.drives_undone == 4);
   CHECK(r.knot_searched == 1);
   CHECK(r.knot_search_trials == 921);
+  // The weave tried the resolution of 9 closings on copies, none resolving; none was invalid.
+  CHECK(r.closings_tested == 9);
+  CHECK(r.closings_resolved == 0);
+  CHECK(r.closings_invalid == 0);
   // Hexes 214-217 with apexes 194, 139, 189, 194; the first is the one the message names.
   CHECK(r.wedges_left == 4);
   const uint32_t hex[4] = {213, 214, 215, 216}, apex[4] = {193, 138, 188, 193};

@@ -175,6 +175,13 @@ typedef struct stc_weave_report {
                                   input surface */
   size_t invalid_finishes;     /* resolutions whose end state (no wedge left, or the restored
                                   input surface) the final check refused, undone likewise */
+  /* Added after 0.2 (the weave's closings); a caller whose struct_size ends before them gets
+   * none. Closings are the weave's candidate completions of a volume; they are set whatever the
+   * stage, over the whole weave. */
+  size_t closings_tested;      /* closings with wedges whose resolution was tried on a copy */
+  size_t closings_resolved;    /* of those, closings whose wedges resolved */
+  size_t closings_invalid;     /* closings refused because their STC broke an invariant (the
+                                  weave went on past them; no failure of the call) */
 } stc_weave_report;
 
 /* Weaves the current mesh's quads (loaded by stc_load_surface or stc_read_mesh) into a complete
