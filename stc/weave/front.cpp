@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <initializer_list>
 
 #include "stc/core/hex_table.h"
@@ -78,17 +79,19 @@ const char* refusal_name(Refusal r) {
 
 Front::Front(Alloc& a)
     : alloc_(&a), quads_(a), free_quads_(a), nodes_(a), xyz_(a), edges_(a), free_edges_(a),
-      touched_(a), relax_nodes_(a), wedges_(a), hex_corners_(a), hex_ref_next_(a) {}
+      touched_(a), relax_nodes_(a), wedges_(a), own_hexes_(a), hex_ref_next_(a) {}
 
 Status Front::copy_from(const Front& o, Diag& d) {
   if (!quads_.copy_from(o.quads_) || !free_quads_.copy_from(o.free_quads_) ||
       !nodes_.copy_from(o.nodes_) || !xyz_.copy_from(o.xyz_) || !edges_.copy_from(o.edges_) ||
       !free_edges_.copy_from(o.free_edges_) || !touched_.copy_from(o.touched_) ||
-      !wedges_.copy_from(o.wedges_) || !hex_corners_.copy_from(o.hex_corners_) ||
+      !wedges_.copy_from(o.wedges_) || !own_hexes_.copy_from(o.own_hexes_) ||
       !hex_ref_next_.copy_from(o.hex_ref_next_))
     return d.fail(Status::out_of_memory, "out of memory copying a front of %zu quads",
                   o.live_quads_);
   reserve_hexes_ = o.reserve_hexes_;
+  ext_hexes_ = o.ext_hexes_;
+  ext_count_ = o.ext_count_;
   live_quads_ = o.live_quads_;
   first_hex_ = o.first_hex_;
   next_hex_ = o.next_hex_;
@@ -102,16 +105,22 @@ Status Front::copy_from(const Front& o, Diag& d) {
 }
 
 void Front::release() {
-  quads_.reset();
-  free_quads_.reset();
+  release_all_but_nodes();
   nodes_.reset();
   xyz_.reset();
+}
+
+void Front::release_all_but_nodes() {
+  quads_.reset();
+  free_quads_.reset();
   edges_.reset();
   free_edges_.reset();
   touched_.reset();
   relax_nodes_.reset();
   wedges_.reset();
-  hex_corners_.reset();
+  own_hexes_.reset();
+  ext_hexes_ = nullptr;
+  ext_count_ = 0;
   hex_ref_next_.reset();
   live_quads_ = 0;
 }
@@ -142,15 +151,21 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   free_edges_.clear();
   touched_.clear();
   wedges_.clear();
-  hex_corners_.clear();
+  own_hexes_.clear();
+  ext_hexes_ = nullptr;
+  ext_count_ = 0;
   hex_ref_next_.clear();
   stats_ = FrontStats{};
   geometry_checks_ = false;
+  const size_t had = nodes_.size() < xyz_.size() ? nodes_.size() : xyz_.size();
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
   for (uint32_t v = 0; v < first_new_node; ++v) {
-    nodes_[NodeId(v)] = FrontNode{kNoDart, kNone, v, kNone, 0};
-    xyz_[NodeId(v)] = v < m.xyz.size() ? m.xyz[NodeId(v)] : Vec3{0, 0, 0};
+    // A node an earlier init made (another volume's) keeps its merge and position: the weave's
+    // result reads them here once the last volume is woven.
+    const bool earlier = v >= m.xyz.size() && v < had;
+    nodes_[NodeId(v)] = FrontNode{kNoDart, kNone, earlier ? nodes_[NodeId(v)].parent : v, kNone, 0};
+    if (!earlier) xyz_[NodeId(v)] = v < m.xyz.size() ? m.xyz[NodeId(v)] : Vec3{0, 0, 0};
   }
   // Position of a surface quad in `quads` (ascending) by binary search.
   const auto slot = [&](uint32_t q) -> uint32_t {
@@ -236,7 +251,6 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       const size_t nodes = size_t(first_new_node) + reserve_hexes_;
       (void)reserve_hint(nodes_.raw(), nodes);
       (void)reserve_hint(xyz_.raw(), nodes);
-      (void)reserve_hint(hex_corners_, reserve_hexes_);
       (void)reserve_hint(hex_ref_next_, 8 * size_t(reserve_hexes_));
       // Edge records are kept (only merges recycle them): about 3 per hex, 2 per quad.
       (void)reserve_hint(edges_.raw(), 3 * size_t(reserve_hexes_) + 2 * nq);
@@ -1229,9 +1243,9 @@ bool Front::share_hex(NodeId u, NodeId v, uint32_t except) const {
       continue;
     }
     const uint32_t hi = r / 8;
-    if (hi < hex_corners_.size())
+    if (hi < hexes_made())
       for (int c = 0; c < 8; ++c)
-        if (find(hex_corners_[hi].n[c]) == v) return true;
+        if (find(corners(hi).n[c]) == v) return true;
     r = hex_ref_next_[r];
   }
   return false;
@@ -1248,7 +1262,7 @@ bool Front::faces_coincide(const NodeId* from, const NodeId* into, int n, uint32
   const auto sorted_face = [&](uint32_t h, uint32_t f, NodeId* out, bool mapped) {
     const uint32_t hi = h - first_hex_;
     for (int k = 0; k < 4; ++k) {
-      const NodeId c = hex_corners_[hi].n[hex::kFaceCorners[f][k]];
+      const NodeId c = corners(hi).n[hex::kFaceCorners[f][k]];
       out[k] = mapped ? map(c) : find(c);
     }
     for (int a = 1; a < 4; ++a)
@@ -1275,7 +1289,7 @@ bool Front::faces_coincide(const NodeId* from, const NodeId* into, int n, uint32
       for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < 4096; ++g) {
         const uint32_t h = ref_hex(r);
         r = hex_ref_next_[r];
-        if (h - first_hex_ >= hex_corners_.size()) continue;
+        if (h - first_hex_ >= hexes_made()) continue;
         for (uint32_t f = 0; f < 6; ++f) {
           Side sd;
           if (!sorted_face(h, f, sd.m, true)) continue;
@@ -1318,10 +1332,10 @@ bool Front::interior_face_exists(const NodeId* c4) const {
   for (uint32_t r = nodes_[c4[0]].hexes, g = 0; r != kNone && g < (1u << 20); ++g) {
     const uint32_t h = ref_hex(r), hi = h - first_hex_;
     r = hex_ref_next_[r];
-    if (hi >= hex_corners_.size()) continue;
+    if (hi >= hexes_made()) continue;
     for (uint32_t f = 0; f < 6; ++f) {
       NodeId got[4];
-      for (int k = 0; k < 4; ++k) got[k] = find(hex_corners_[hi].n[hex::kFaceCorners[f][k]]);
+      for (int k = 0; k < 4; ++k) got[k] = find(corners(hi).n[hex::kFaceCorners[f][k]]);
       for (int a = 1; a < 4; ++a)
         for (int b = a; b > 0 && got[b] < got[b - 1]; --b) {
           const NodeId t = got[b];
@@ -1437,7 +1451,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
   {
     Hex8 hx;
     for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];
-    if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
+    STC_TRY(record_hex(hx, out, d));
     for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hp.c[c], h, uint32_t(c), d));
   }
   // Anchor the corners on live darts: a new whisker, an outer quad, or off the front.
@@ -1457,6 +1471,28 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
   stats_.by_kind[int(kind)]++;
   if (kind == OpKind::blind) stats_.blind_chords++;
   if (kind == OpKind::pillow) stats_.blind_chords += 2;
+  return Status::ok;
+}
+
+Status Front::record_hex(const Hex8& hx, Stc* out, Diag& d) {
+  if (!out) {
+    if (!own_hexes_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
+    return Status::ok;
+  }
+  const IdVec<HexId, Hex8>* hs = &out->hex_nodes;
+  if (hs != ext_hexes_ || !own_hexes_.empty()) {
+    // Another Stc than the last one (a copy of it: apply checked that it holds this front's
+    // earlier hexes), or hexes made without one, which it must hold alike.
+    for (uint32_t i = ext_count_; i < hexes_made(); ++i)
+      if (std::memcmp(&own_hexes_[i - ext_count_], &(*hs)[HexId(first_hex_ + i)], sizeof(Hex8)))
+        return d.fail(Status::weave_failed,
+                      "internal: hex %u of the STC differs from the front's hex made without it",
+                      first_hex_ + i + 1);
+    ext_count_ = uint32_t(hexes_made());
+    ext_hexes_ = hs;
+    own_hexes_.clear();
+  }
+  ++ext_count_;
   return Status::ok;
 }
 
@@ -1655,7 +1691,7 @@ Status Front::apply(Op op, Stc* out, Diag& d) {
 // ---- positions ---------------------------------------------------------------------------------
 
 double Front::hex_volume(uint32_t h) const {
-  const Hex8& hx = hex_corners_[h - first_hex_];
+  const Hex8& hx = corners(h - first_hex_);
   Vec3 p[8];
   for (int k = 0; k < 8; ++k) p[k] = xyz_[find(hx.n[k])];
   return signed_volume(p);
@@ -1724,7 +1760,7 @@ Status Front::relax(int passes, Diag& d) {
       int nb_behind = 0;
       NodeId behind[kMaxNear];
       for (uint32_t r = nodes_[v].hexes, g = 0; r != kNone && g < (1u << 16); ++g, r = hex_ref_next_[r]) {
-        const Hex8& hx = hex_corners_[r / 8];
+        const Hex8& hx = corners(r / 8);
         for (int k = 0; k < 3; ++k) {
           const NodeId u = find(hx.n[hex::kCornerNeighbours[r % 8][k]]);
           bool seen = u == v;
@@ -1814,7 +1850,7 @@ Status Front::layer(Stc* out, Diag& d) {
       else out->link[fq.back.half_face()] = Link::to(hf);
     }
     for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hx.n[ec(e, 0)], hx.n[ec(e, 1)], d));
-    if (!hex_corners_.push_back(hx)) return d.fail(Status::out_of_memory, "out of memory");
+    STC_TRY(record_hex(hx, out, d));
     for (int c = 0; c < 8; ++c) STC_TRY(add_node_hex(hx.n[c], h, uint32_t(c), d));
     stats_.hexes++;
   }
@@ -1865,11 +1901,11 @@ void Front::debug_fold(Op op) const {
 
 bool Front::has_face_on_three_sides(Vec<unsigned __int128>& key, bool* answer) const {
   *answer = false;
-  const size_t nf = 6 * hex_corners_.size();
+  const size_t nf = 6 * hexes_made();
   if (!key.resize(nf)) return false;
   for (size_t a = 0; a < nf; ++a) {
     uint32_t x[4];
-    for (int k = 0; k < 4; ++k) x[k] = find(hex_corners_[a / 6].n[hex::kFaceCorners[a % 6][k]]).idx();
+    for (int k = 0; k < 4; ++k) x[k] = find(corners(uint32_t(a / 6)).n[hex::kFaceCorners[a % 6][k]]).idx();
     std::sort(x, x + 4);
     key[a] = (unsigned __int128)(uint64_t(x[0]) << 32 | x[1]) << 64 | (uint64_t(x[2]) << 32 | x[3]);
   }

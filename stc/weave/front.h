@@ -158,10 +158,15 @@ class Front {
   // last volume is kept, before the dual is built, so that its per-node and per-hex columns
   // do not add to the peak.
   void release();
+  // Frees every column but the nodes' (merges and positions, which nodes() and positions()
+  // still give): the weave numbers its result's nodes from them, then calls release().
+  void release_all_but_nodes();
 
   // Starts the front of one volume: the given quads of m (outward oriented, closed, checked
   // by check_surface; adj from SurfaceInfo), whiskers on quads QuadId(q). Nodes are global ids:
-  // input nodes keep their ids, new nodes get ids from first_new_node on. Hexes get ids from
+  // input nodes keep their ids, new nodes get ids from first_new_node on. Nodes below
+  // first_new_node made by this front before (an earlier volume's, the front not released
+  // since) keep their merges and positions. Hexes get ids from
   // first_hex on, in block `block`.
   Status init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, size_t nq,
               uint32_t first_new_node, uint32_t first_hex, BlockId block, Diag& d);
@@ -423,7 +428,21 @@ class Front {
   Vec<NodeId> touched_;
   Vec<NodeId> relax_nodes_;  // relax(): the front nodes of a sweep (scratch)
   Vec<WedgeRecord> wedges_;
-  Vec<Hex8> hex_corners_;  // corners of the hexes made by this front (hex first_hex_ + i)
+  // Corners of the hexes made by this front, hex first_hex_ + i: the first ext_count_ are read
+  // from *ext_hexes_, the hex_nodes of the Stc that apply() wrote them to (which holds them
+  // anyway: a second copy cost 32 bytes per hex), the others from own_hexes_ (made by apply()
+  // without an Stc: a search on a copy). A copy of the front reads the same Stc, which must
+  // not change below ext_count_ while the copy is queried (the weave only appends to it, and
+  // truncates it only for a way it drops, whose fronts it re-initialises or copies over).
+  const IdVec<HexId, Hex8>* ext_hexes_ = nullptr;
+  uint32_t ext_count_ = 0;
+  Vec<Hex8> own_hexes_;
+  const Hex8& corners(uint32_t hi) const {
+    return hi < ext_count_ ? (*ext_hexes_)[HexId(first_hex_ + hi)] : own_hexes_[hi - ext_count_];
+  }
+  size_t hexes_made() const { return ext_count_ + own_hexes_.size(); }
+  // Records the corners of hex next_hex_ - 1 (just made), written to out when not null.
+  Status record_hex(const Hex8& hx, Stc* out, Diag& d);
   // Lists of the hexes at each front node (released when the node leaves the front), through
   // one entry per hex corner: entry 8 * (h - first_hex_) + c is corner c of hex h, and holds
   // the next entry of its node's list. Written in hex order, never recycled: a free list of

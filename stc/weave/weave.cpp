@@ -729,7 +729,7 @@ class Weaver {
  public:
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
-        front_(alloc_), queue_(alloc_), parent_(alloc_), pos_(alloc_), scratch_(alloc_),
+        front_(alloc_), queue_(alloc_), scratch_(alloc_),
         search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
         rated_(alloc_), first_plan_(alloc_), comp_label_(alloc_), comp_queue_(alloc_),
@@ -798,8 +798,9 @@ class Weaver {
   SurfaceInfo info_;
   Front front_;
   BucketQueue queue_;
-  Vec<uint32_t> parent_;  // union-find over all nodes made by every volume's front
-  Vec<Vec3> pos_;
+  // Nodes of the surface and of the volumes kept so far (the next volume's first new node):
+  // front_ keeps their merges and positions from one volume to the next (Front::init).
+  uint32_t kept_nodes_ = 0;
   Vec<NodeId> scratch_;
   FrontSearch search_;
   FoldTrace fold_trace_;  // STC_WEAVE_FOLDS only
@@ -1533,7 +1534,7 @@ Status Weaver::drop_volume(uint32_t c, size_t h0) {
 }
 
 Status Weaver::weave_volume(uint32_t c) {
-  const uint32_t first_new = static_cast<uint32_t>(parent_.size());
+  const uint32_t first_new = kept_nodes_;
   const uint32_t h0 = static_cast<uint32_t>(out_.hex_nodes.size());
   const uint64_t s0 = steps_;
   const SurfaceComponent& comp = info_.comps[c];
@@ -1652,7 +1653,7 @@ Status Weaver::weave_volume(uint32_t c) {
 
 Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   const SurfaceComponent& comp = info_.comps[c];
-  const uint32_t first_new = static_cast<uint32_t>(parent_.size());
+  const uint32_t first_new = kept_nodes_;
   closed_rank_ = -1;
   closed_by_start_ = false;
   front_.set_interior_slack(tu.slack);
@@ -1867,14 +1868,9 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
 
 Status Weaver::keep_volume(uint32_t c, uint32_t first_new) {
   (void)c;
-  // Keep this volume's node merges and positions for the final resolution.
-  const size_t nn = front_.num_nodes();
-  if (!parent_.resize(nn) || !pos_.resize(nn))
-    return d_.fail(Status::out_of_memory, "out of memory");
-  for (size_t v = first_new; v < nn; ++v) {
-    parent_[v] = front_.nodes()[NodeId(uint32_t(v))].parent;
-    pos_[v] = front_.positions()[NodeId(uint32_t(v))];
-  }
+  (void)first_new;
+  // This volume's node merges and positions stay in front_ (the next init keeps them).
+  kept_nodes_ = static_cast<uint32_t>(front_.num_nodes());
   for (const WedgeRecord& w : front_.wedges())
     if (!rep_.wedge_records.push_back(w)) return d_.fail(Status::out_of_memory, "out of memory");
   const FrontStats& st = front_.stats();
@@ -1889,22 +1885,20 @@ Status Weaver::keep_volume(uint32_t c, uint32_t first_new) {
 // Resolves merged node ids in the hexes, numbers the interior nodes used in order of first
 // use, and builds the dual.
 Status Weaver::finish() {
-  front_.release();  // kept in parent_ and pos_ (keep_volume); frees it before the dual
+  // Only the nodes' merges and positions are still needed: the rest goes before the node
+  // numbering, the nodes before the dual.
+  front_.release_all_but_nodes();
   const uint32_t ns = static_cast<uint32_t>(m_.xyz.size());
-  const size_t nn = parent_.size();
+  const size_t nn = kept_nodes_ > ns ? kept_nodes_ : ns;
+  if (front_.num_nodes() < nn && nn > ns)
+    return d_.fail(Status::weave_failed, "internal: %zu nodes woven, the front holds %zu", nn,
+                   front_.num_nodes());
   Vec<uint32_t> id(alloc_);
   if (!id.assign(nn, kNone)) return d_.fail(Status::out_of_memory, "out of memory");
   for (uint32_t v = 0; v < ns; ++v) id[v] = v;
   uint32_t next = ns;
   const auto root = [&](uint32_t x) {
-    uint32_t r = x;
-    while (parent_[r] != r) r = parent_[r];
-    while (parent_[x] != r) {
-      const uint32_t p = parent_[x];
-      parent_[x] = r;
-      x = p;
-    }
-    return r;
+    return x < front_.num_nodes() ? front_.find(NodeId(x)).idx() : x;
   };
   for (HexId h : out_.hex_nodes.ids())
     for (int c = 0; c < 8; ++c) {
@@ -1914,12 +1908,14 @@ Status Weaver::finish() {
     }
   if (!out_.node_xyz.resize(next)) return d_.fail(Status::out_of_memory, "out of memory");
   for (uint32_t v = ns; v < nn; ++v)
-    if (parent_[v] == v && id[v] != kNone) out_.node_xyz[NodeId(id[v])] = pos_[v];
+    if (front_.nodes()[NodeId(v)].parent == v && id[v] != kNone)
+      out_.node_xyz[NodeId(id[v])] = front_.positions()[NodeId(v)];
   for (WedgeRecord& w : rep_.wedge_records) {
     w.blade_apex = NodeId(id[root(w.blade_apex.idx())]);
     for (NodeId& e : w.blade_ends) e = NodeId(id[root(e.idx())]);
   }
-  id.reset(); pos_.reset(); parent_.reset();  // used up: not kept through the dual's peak
+  id.reset();  // used up, as are the front's nodes: not kept through the dual's peak
+  front_.release();
   // With wedges the dual is built and checked by the wedge module (their z faces are open).
   if (rep_.wedge_records.empty()) {
     STC_TRY(build_dual(out_, d_));
@@ -1947,13 +1943,9 @@ Status Weaver::run() {
   STC_TRY(check_surface(m_, info_, d_));
   out_.clear();
   if (!out_.node_xyz.copy_from(m_.xyz) || !out_.quad_nodes.copy_from(m_.quads) ||
-      !out_.quad_link.assign(m_.quads.size(), HalfFaceId()) || !parent_.resize(m_.xyz.size()) ||
-      !pos_.resize(m_.xyz.size()))
+      !out_.quad_link.assign(m_.quads.size(), HalfFaceId()))
     return d_.fail(Status::out_of_memory, "out of memory starting the weave");
-  for (uint32_t v = 0; v < parent_.size(); ++v) {
-    parent_[v] = v;
-    pos_[v] = m_.xyz[NodeId(v)];
-  }
+  kept_nodes_ = static_cast<uint32_t>(m_.xyz.size());
   // Estimated hexes: volume over the cube of the mean surface edge length.
   estimate_ = 0;
   double quads = 0;
