@@ -224,6 +224,8 @@ class Front {
   // The edge record between u and v (invalid id when none).
   FrontEdgeId edge(NodeId u, NodeId v) const;
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
+  // Edge records in use (not on the free list).
+  size_t num_edge_slots() const { return edges_.size() - free_edges_.size(); }
   // hexes, target of the edge of dart (from the record).
   int remaining(uint32_t dart) const {
     const FrontEdgeId e = dart_edge(dart);
