@@ -1,6 +1,6 @@
 // Where the weaving front keeps what it made: its hexes' corners in the Stc it writes them to
-// (its own copy only for hexes made without one), edge records recycled once both ends left the
-// front, and earlier volumes' node merges and positions kept across Front::init.
+// (its own copy only for hexes made without one), and earlier volumes' node merges and
+// positions kept across Front::init.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -157,62 +157,6 @@ TEST_CASE("hex corners: read from the Stc written to; a copy growing without one
   CHECK(errors.empty());
   REQUIRE(t2.num_hexes() == 11);
   for (uint32_t h = 0; h < 11; ++h) CHECK(c.hex_volume(h) == volume_of(c, t2.hex_nodes[HexId(h)]));
-}
-
-TEST_CASE("edge records: those with both ends off the front are recycled, the others count hexes") {
-  BoxFront b(6);
-  REQUIRE_MESSAGE(b.ok, b.d.message());
-  std::vector<std::string> errors;
-  const size_t made = grow(b.f, 150, &b.s, errors).size();
-  CHECK(errors.empty());
-  REQUIRE(made == 150);
-  // Hexes around each node pair joined by a hex edge, from the Stc (merges resolved).
-  std::vector<std::tuple<uint32_t, uint32_t, int>> pairs;
-  {
-    std::vector<std::pair<uint32_t, uint32_t>> all;
-    for (HexId h : b.s.hex_nodes.ids())
-      for (int e = 0; e < 12; ++e) {
-        uint32_t u = b.f.find(b.s.hex_nodes[h].n[hex::kEdgeCorners[e][0]]).idx();
-        uint32_t v = b.f.find(b.s.hex_nodes[h].n[hex::kEdgeCorners[e][1]]).idx();
-        if (v < u) std::swap(u, v);
-        all.emplace_back(u, v);
-      }
-    std::sort(all.begin(), all.end());
-    for (size_t i = 0; i < all.size();) {
-      size_t j = i;
-      while (j < all.size() && all[j] == all[i]) ++j;
-      pairs.emplace_back(all[i].first, all[i].second, int(j - i));
-      i = j;
-    }
-  }
-  size_t recycled = 0, kept = 0;
-  for (const auto& [u, v, hexes] : pairs) {
-    const NodeId a(u), c(v);
-    const FrontEdgeId e = b.f.edge(a, c);
-    if (!b.f.on_front(a) && !b.f.on_front(c)) {
-      CHECK_MESSAGE(!e.valid(), "edge ", u + 1, "-", v + 1, " off the front kept");
-      recycled += !e.valid();
-      if (!b.f.is_surface_node(a) || !b.f.is_surface_node(c))
-        CHECK(hexes == 4);  // an interior edge, enclosed: finished with its target
-      continue;
-    }
-    REQUIRE_MESSAGE(e.valid(), "edge ", u + 1, "-", v + 1, " has no record");
-    CHECK(b.f.edge_rec(e).hexes == hexes);
-    ++kept;
-  }
-  CHECK(recycled > 0);
-  CHECK(kept > 0);
-  // The records in use are exactly those kept and the surface edges no hex has reached yet.
-  std::set<std::pair<uint32_t, uint32_t>> bare;
-  for (QuadId q : b.m.quads.ids())
-    for (int i = 0; i < 4; ++i) {
-      uint32_t u = b.m.quads[q].n[i].idx(), v = b.m.quads[q].n[(i + 1) & 3].idx();
-      if (v < u) std::swap(u, v);
-      bare.emplace(u, v);
-    }
-  for (const auto& [u, v, hexes] : pairs) bare.erase({u, v});
-  CHECK(bare.size() > 0);
-  CHECK(b.f.num_edge_slots() == kept + bare.size());
 }
 
 TEST_CASE("three boxes in one surface: each volume's nodes keep their merges and positions") {

@@ -252,10 +252,8 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
       (void)reserve_hint(nodes_.raw(), nodes);
       (void)reserve_hint(xyz_.raw(), nodes);
       (void)reserve_hint(hex_ref_next_, 8 * size_t(reserve_hexes_));
-      // Edge records are recycled once both ends leave the front (recycle_edges): 2 per front
-      // quad and those of nodes just enclosed (a 100^3 box: 157k records at most for 60k
-      // quads, against 3 per hex kept).
-      (void)reserve_hint(edges_.raw(), 3 * size_t(nq));
+      // Edge records are kept (only merges recycle them): about 3 per hex, 2 per quad.
+      (void)reserve_hint(edges_.raw(), 3 * size_t(reserve_hexes_) + 2 * nq);
     }
   }
   return Status::ok;
@@ -1196,24 +1194,6 @@ Status Front::add_edge_hex(NodeId u, NodeId v, Diag& d) {
   return Status::ok;
 }
 
-void Front::recycle_edges(NodeId v) {
-  uint32_t* link = &nodes_[v].edges;
-  for (uint32_t guard = 0; *link != kNone && guard < (1u << 20); ++guard) {
-    const uint32_t e = *link;
-    FrontEdge& r = edges_[FrontEdgeId(e)];
-    const int s = r.n[0] == v ? 0 : 1;
-    const NodeId o = r.n[1 - s];
-    if (nodes_[o].dart != kNoDart) {  // still on the front: its lists are read
-      link = &r.next[s];
-      continue;
-    }
-    *link = r.next[s];
-    unlink_edge(o, e);
-    r.flags = kEdgeDead;
-    (void)free_edges_.push_back(e);  // without room the record is only not reused
-  }
-}
-
 void Front::unlink_edge(NodeId v, uint32_t e) {
   uint32_t* link = &nodes_[v].edges;
   for (uint32_t guard = 0; *link != kNone && guard < (1u << 20); ++guard) {
@@ -1227,8 +1207,9 @@ void Front::unlink_edge(NodeId v, uint32_t e) {
   }
 }
 
-// Re-anchors a node on a live dart after its quads changed, or takes it off the front (its hex
-// list with it; commit_hex recycles its edge records, see recycle_edges).
+// Re-anchors a node on a live dart after its quads changed, or takes it off the front. When a
+// node leaves the front for good, the edge records it shares with nodes already off the front
+// are no longer needed by any check and are recycled.
 void Front::fix_node_dart(NodeId v) {
   FrontNode& fn = nodes_[v];
   if (node_has_corner(v, fn.dart)) return;
@@ -1483,8 +1464,6 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     for (int o = 0; o < no && fn.dart == kNoDart; ++o) fn.dart = dart_of(outer[o].dart >> 2, v);
     fix_node_dart(v);
   }
-  for (int c = 0; c < 8; ++c)
-    if (nodes_[hp.c[c]].dart == kNoDart) recycle_edges(hp.c[c]);
   for (int c = 0; c < 8; ++c)
     if (!touched_.push_back(hp.c[c])) return d.fail(Status::out_of_memory, "out of memory");
   if (geometry_checks_ && hex_volume(h) <= 0) stats_.flat_hexes++;

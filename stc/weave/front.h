@@ -224,8 +224,6 @@ class Front {
   // The edge record between u and v (invalid id when none).
   FrontEdgeId edge(NodeId u, NodeId v) const;
   const FrontEdge& edge_rec(FrontEdgeId e) const { return edges_[e]; }
-  // Edge records in use (not on the free list).
-  size_t num_edge_slots() const { return edges_.size() - free_edges_.size(); }
   // hexes, target of the edge of dart (from the record).
   int remaining(uint32_t dart) const {
     const FrontEdgeId e = dart_edge(dart);
@@ -398,11 +396,6 @@ class Front {
   Status new_quad(uint32_t* out, Diag& d);
   void free_quad(uint32_t q);
   void unlink_edge(NodeId v, uint32_t e);
-  // v just left the front for good (enclosed by a new hex): its edge records shared with nodes
-  // off the front are read by no check (those read front nodes' lists and the records of live
-  // darts) and go to the free list, so that records stay about as many as the front's edges
-  // instead of three per hex. Front nodes' lists are not changed.
-  void recycle_edges(NodeId v);
   bool node_has_corner(NodeId v, uint32_t dart) const;
   Status add_node_hex(NodeId v, uint32_t h, uint32_t corner, Diag& d);
   void release_node_hexes(NodeId v);
