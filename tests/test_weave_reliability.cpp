@@ -274,9 +274,13 @@ TEST_CASE("weave limits: the progress callback returning nonzero is CANCELLED, t
 TEST_CASE("weave limits: a context memory limit below what the weave needs is LIMIT_EXCEEDED") {
   const Soup box = box_soup(4, 4, 4);
   // Measure, with a counting host allocator: bytes the context holds after loading the surface
-  // and its peak during an unlimited weave (the context object itself is the first block).
+  // and its peak during a weave with room to spare (the context object itself is the first
+  // block). The room is a limit too: a byte limit turns off the front's reservations from the
+  // volume's estimate (Front::reserve_hint), as in the limited runs below; without one the
+  // weave's peak, at its end with the front at its largest, holds the estimate's spare room
+  // (about 900 bytes here), and limits within it would let the weave succeed.
   Heap probe;
-  stc_context* ctx = make_context(&probe, 0);
+  stc_context* ctx = make_context(&probe, size_t(1) << 30);
   const size_t context_bytes = probe.live;
   REQUIRE(load(ctx, box) == STC_OK);
   const size_t loaded = probe.live - context_bytes;

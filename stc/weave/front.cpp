@@ -1157,11 +1157,13 @@ Status Front::new_quad(uint32_t* out, Diag& d) {
   return Status::ok;
 }
 
-void Front::free_quad(uint32_t q) {
+Status Front::free_quad(uint32_t q, Diag& d) {
   quads_[FrontQuadId(q)].alive = 0;
   --live_quads_;
-  // The slot is reused last-in first-out; a failed push only wastes the slot.
-  (void)free_quads_.push_back(q);
+  // The slot is reused last-in first-out. A failed push is reported: absorbed, it let a weave
+  // under a byte limit go on with less memory than the same weave takes without the limit.
+  if (!free_quads_.push_back(q)) return d.fail(Status::out_of_memory, "out of memory");
+  return Status::ok;
 }
 
 Status Front::add_edge_hex(NodeId u, NodeId v, Diag& d) {
@@ -1406,7 +1408,7 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
     }
   }
   for (int f = 0; f < 6; ++f)
-    if (hp.cover[f] >= 0) free_quad(uint32_t(hp.cover[f]));
+    if (hp.cover[f] >= 0) STC_TRY(free_quad(uint32_t(hp.cover[f]), d));
   // New whiskers on the uncovered sides, oriented away from the void (reversed hex order).
   uint32_t made[6];
   int nm = 0;
@@ -1516,7 +1518,11 @@ Status Front::merge_node(NodeId from, NodeId into, Diag& d) {
       g.flags |= r.flags & kEdgeSurface;
       unlink_edge(o, e);
       r.flags = kEdgeDead;
-      (void)free_edges_.push_back(e);
+      // A failure here is reported, not absorbed: the weave under a byte limit must not go on
+      // on a path that only exists because the limit was hit (test_weave_reliability).
+      if (!free_edges_.push_back(e))
+        return d.fail(Status::out_of_memory, "out of memory merging node %u into %u",
+                      from.idx() + 1, into.idx() + 1);
     } else {
       r.n[s] = into;
       r.next[s] = nodes_[into].edges;
@@ -1644,7 +1650,7 @@ Status Front::commit_fold(const FoldPlan& fp, Stc* out, Diag& d) {
       }
     }
   }
-  for (int r = 0; r < nremoved; ++r) free_quad(removed[r]);
+  for (int r = 0; r < nremoved; ++r) STC_TRY(free_quad(removed[r], d));
   for (int k = 0; k < nn; ++k) nodes_[ns[k]].dart = anchor[k];
   for (int a = 0; a < fp.nmerge; ++a) STC_TRY(merge_node(fp.from[a], fp.into[a], d));
   for (int k = 0; k < fp.nfold; ++k) {

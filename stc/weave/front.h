@@ -394,7 +394,7 @@ class Front {
   Status add_edge_hex(NodeId u, NodeId v, Diag& d);
   Status new_node(const Vec3& p, NodeId* out, Diag& d);
   Status new_quad(uint32_t* out, Diag& d);
-  void free_quad(uint32_t q);
+  Status free_quad(uint32_t q, Diag& d);
   void unlink_edge(NodeId v, uint32_t e);
   bool node_has_corner(NodeId v, uint32_t dart) const;
   Status add_node_hex(NodeId v, uint32_t h, uint32_t corner, Diag& d);
