@@ -28,6 +28,7 @@ using EdgeId = Id<struct EdgeTag>;          // mesh edge      = STC 2-cell
 using FaceId = Id<struct FaceTag>;          // mesh face      = STC edge
 using HexId = Id<struct HexTag>;            // hex element    = STC centroid
 using HalfFaceId = Id<struct HalfFaceTag>;  // side of a hex: 6*hex + local face; opposite = ^1
+using CornerId = Id<struct CornerTag>;      // corner of a hex: 8*hex + local corner (Exodus order)
 using QuadId = Id<struct QuadTag>;          // surface quad   = 2D centroid / whisker root
 using ChordId = Id<struct ChordTag>;        // column of hexes
 using SheetId = Id<struct SheetTag>;        // dual surface
@@ -38,6 +39,9 @@ using BlockId = Id<struct BlockTag>;
 inline HalfFaceId half_face(HexId h, uint32_t f) { return HalfFaceId(h.idx() * 6u + f); }
 inline HexId hex_of(HalfFaceId hf) { return HexId(hf.idx() / 6u); }
 inline uint32_t local_face(HalfFaceId hf) { return hf.idx() % 6u; }
+inline CornerId corner(HexId h, uint32_t c) { return CornerId(h.idx() * 8u + c); }
+inline HexId hex_of(CornerId c) { return HexId(c.idx() / 8u); }
+inline uint32_t local_corner(CornerId c) { return c.idx() % 8u; }
 // The face across the hex: the next STC edge along the same chord.
 inline HalfFaceId opposite(HalfFaceId hf) { return HalfFaceId(hf.idx() ^ 1u); }
 // Axis 0,1,2 of a local face (faces 2a and 2a+1 are opposite): the chord of the hex through it.

@@ -168,6 +168,18 @@ class IdVec {
   Vec<T> v_;
 };
 
+// A read-only view of n consecutive items (a Csr row), for range-for.
+template <class T>
+struct Span {
+  const T* p = nullptr;
+  uint32_t n = 0;
+  const T* begin() const { return p; }
+  const T* end() const { return p + n; }
+  uint32_t size() const { return n; }
+  bool empty() const { return n == 0; }
+  const T& operator[](uint32_t i) const { return p[i]; }
+};
+
 // Compressed rows: row r holds items [start[r], start[r+1]) of `items` (chords' hex lists,
 // loops' quad lists, 2-cells' STC edge cycles). Rows are addressed by RowId, items are Item.
 template <class RowId, class Item>
@@ -182,6 +194,12 @@ struct Csr {
   uint32_t row_size(RowId r) const { return start[r.idx() + 1] - start[r.idx()]; }
   const Item* row(RowId r) const { return items.data() + start[r.idx()]; }
   Item* row(RowId r) { return items.data() + start[r.idx()]; }
+  Span<Item> span(RowId r) const { return Span<Item>{row(r), row_size(r)}; }
+  uint32_t max_row_size() const {
+    uint32_t m = 0;
+    for (size_t r = 0; r + 1 < start.size(); ++r) m = start[r + 1] - start[r] > m ? start[r + 1] - start[r] : m;
+    return m;
+  }
   void clear() {
     start.clear();
     items.clear();
