@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "stc/core/hex_table.h"
+#include "stc/dual/node_hexes.h"
 
 namespace stc {
 namespace geom {
@@ -338,15 +339,13 @@ Status check_boundary(const Mesh& m, const Vec<uint32_t>& face_nbr, Vec<uint8_t>
 // Vertex links exactly as hexcheck.py builds them: one triangle (the three corner neighbours)
 // per hex corner at the node; a boundary node's link must be a connected disk (chi 1, some
 // link edges once, none more than twice), an interior node's a connected sphere (chi 2).
-Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckReport& r,
-                          Vec<uint32_t>& start, Vec<uint32_t>& items, Diag& d) {
+Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckReport& r, Diag& d) {
   Alloc& a = m.xyz.raw().alloc();
-  const uint32_t nh = static_cast<uint32_t>(m.hexes.size());
   Vec<uint32_t> verts(a), parent(a);
   Vec<uint64_t> edges(a);
-  auto node = [&](uint32_t hc) { return node_of(m, hc / 8, static_cast<int>(hc % 8)); };
-  if (!bucket(m.xyz.size(), nh * 8u, node, start, items))
-    return d.fail(Status::out_of_memory, "out of memory grouping the corners of %u hexes", nh);
+  NodeCorners inc;
+  inc.set_alloc(a);
+  STC_TRY(build_node_corners(hex_span(m), inc, d));
   auto find = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
@@ -355,12 +354,12 @@ Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckRep
     return static_cast<uint32_t>(std::lower_bound(verts.begin(), verts.end(), n) - verts.begin());
   };
   for (size_t v = 0; v < m.xyz.size(); ++v) {
-    const uint32_t b = start[v], e = start[v + 1];
-    if (b == e) continue;
+    const Span<CornerId> cs = inc.span(NodeId(uint32_t(v)));
+    if (cs.empty()) continue;
     verts.clear();
     edges.clear();
-    for (uint32_t i = b; i < e; ++i) {
-      const uint32_t h = items[i] / 8, c = items[i] % 8;
+    for (CornerId k : cs) {
+      const uint32_t h = hex_of(k).idx(), c = local_corner(k);
       uint32_t t[3];
       for (int k = 0; k < 3; ++k) t[k] = node_of(m, h, hex::kCornerNeighbours[c][k]);
       for (int k = 0; k < 3; ++k) {
@@ -392,7 +391,7 @@ Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckRep
       i = j;
     }
     const int64_t chi = static_cast<int64_t>(verts.size()) - static_cast<int64_t>(ne) +
-                        static_cast<int64_t>(e - b);
+                        static_cast<int64_t>(cs.size());
     const bool boundary = (flags[v] & 2) != 0;
     const bool ok = over == 0 && comps == 1 &&
                     (boundary ? (once > 0 && chi == 1) : (once == 0 && chi == 2));
@@ -401,7 +400,7 @@ Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckRep
       note(r, MeshCheckFailure::vertex_link,
            "node %zu (%s): its link (%u triangles, %zu vertices, %zu edges, %zu open, %zu in 3+ "
            "triangles, %zu components, chi %lld) is not a %s",
-           v + 1, boundary ? "boundary" : "interior", e - b, verts.size(), ne, once, over, comps,
+           v + 1, boundary ? "boundary" : "interior", cs.size(), verts.size(), ne, once, over, comps,
            static_cast<long long>(chi), boundary ? "disk" : "sphere");
     }
   }
@@ -699,7 +698,9 @@ Status check_hex_mesh(const Mesh& mesh, const Mesh* surface, MeshCheckReport& r,
   count_doublets(mesh, face_nbr, r);
   STC_TRY(check_edges(mesh, face_nbr, r, start, items, d));
   STC_TRY(check_boundary(mesh, face_nbr, flags, r, d));
-  STC_TRY(check_vertex_links(mesh, flags, r, start, items, d));
+  start.reset();  // the vertex links group the corners in a table of their own
+  items.reset();
+  STC_TRY(check_vertex_links(mesh, flags, r, d));
 
   r.euler = static_cast<int64_t>(r.used_nodes) - static_cast<int64_t>(r.edges) +
             static_cast<int64_t>(r.faces) - static_cast<int64_t>(nh);

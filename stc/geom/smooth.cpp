@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "stc/core/hex_table.h"
+#include "stc/dual/node_hexes.h"
 #include "stc/geom/untangle.h"
 
 namespace stc {
@@ -241,7 +242,7 @@ struct Smoother {
   Mesh& m;
   const Vec<uint8_t>& fixed;
   const SmoothOptions& o;
-  Vec<uint32_t> start, corners;  // node -> hex corners 8*hex + corner
+  NodeCorners inc;  // node -> its hex corners, ascending
   Vec<Tet> tets;
   Vec<Affine> dets;  // the patch's corner determinants as affine functions of the node
   Vec<uint32_t> nbrs;
@@ -249,15 +250,15 @@ struct Smoother {
   uint32_t qpow;  // the objective is eta^(3 qpow) in valid patches
 
   Smoother(Mesh& mesh, const Vec<uint8_t>& f, const SmoothOptions& opt)
-      : m(mesh), fixed(f), o(opt), start(mesh.xyz.raw().alloc()),
-        corners(mesh.xyz.raw().alloc()), tets(mesh.xyz.raw().alloc()), dets(mesh.xyz.raw().alloc()),
+      : m(mesh), fixed(f), o(opt), tets(mesh.xyz.raw().alloc()), dets(mesh.xyz.raw().alloc()),
         nbrs(mesh.xyz.raw().alloc()), qpow(opt.power / 3) {
+    inc.set_alloc(mesh.xyz.raw().alloc());
     make_affected(aff);
   }
 
   bool sliding(uint32_t v) const { return fixed[v] == 2 && o.slide_surface; }
   bool free_node(uint32_t v) const {
-    return (!fixed[v] || sliding(v)) && start[v + 1] > start[v];
+    return (!fixed[v] || sliding(v)) && inc.row_size(NodeId(v)) > 0;
   }
 
   // The unit normal of the slide surface at v (v is on it).
@@ -287,20 +288,8 @@ struct Smoother {
   }
 
   Status build(Diag& d) {
-    const size_t nn = m.xyz.size();
-    const uint32_t nc = static_cast<uint32_t>(m.hexes.size() * 8);
-    if (!start.assign(nn + 1, 0u) || !corners.resize(nc))
-      return d.fail(Status::out_of_memory, "out of memory for the node-hex incidences of %zu hexes",
-                    m.hexes.size());
-    for (uint32_t k = 0; k < nc; ++k) ++start[m.hexes[HexId(k / 8)].n[k % 8].idx() + 1];
-    uint32_t max_inc = 0;
-    for (size_t v = 0; v < nn; ++v) {
-      max_inc = std::max(max_inc, start[v + 1]);
-      start[v + 1] += start[v];
-    }
-    for (uint32_t k = 0; k < nc; ++k) corners[start[m.hexes[HexId(k / 8)].n[k % 8].idx()]++] = k;
-    for (size_t v = nn; v > 0; --v) start[v] = start[v - 1];
-    start[0] = 0;
+    STC_TRY(build_node_corners(hex_span(m), inc, d));
+    const uint32_t max_inc = inc.max_row_size();
     if (!tets.reserve(4u * max_inc) || !dets.reserve(4u * max_inc) || !nbrs.reserve(3u * max_inc))
       return d.fail(Status::out_of_memory, "out of memory for a node patch of %u hex corners",
                     max_inc);
@@ -314,8 +303,8 @@ struct Smoother {
     const Vec3& x = m.xyz[NodeId(v)];
     double sum = 0;
     uint32_t cnt = 0;
-    for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-      const uint32_t h = corners[k] / 8, j = corners[k] % 8;
+    for (CornerId k : inc.span(NodeId(v))) {
+      const uint32_t h = hex_of(k).idx(), j = local_corner(k);
       for (int i = 0; i < 3; ++i) {
         const Vec3& q = P(h, hex::kCornerNeighbours[j][i]);
         sum += std::sqrt((q.x - x.x) * (q.x - x.x) + (q.y - x.y) * (q.y - x.y) +
@@ -336,8 +325,8 @@ struct Smoother {
       o3[2] = (p.z - x0.z) * inv;
     };
     tets.clear();
-    for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-      const uint32_t h = corners[k] / 8, j = corners[k] % 8;
+    for (CornerId k : inc.span(NodeId(v))) {
+      const uint32_t h = hex_of(k).idx(), j = local_corner(k);
       Tet t;
       t.role = -1;
       for (int i = 0; i < 3; ++i) rel(P(h, hex::kCornerNeighbours[j][i]), t.c[i]);
@@ -423,8 +412,8 @@ struct Smoother {
     for (uint32_t v = 0; v < nn; ++v) {
       if (!free_node(v) || sliding(v)) continue;  // sliding nodes: placed on their surface
       nbrs.clear();
-      for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-        const uint32_t h = corners[k] / 8, j = corners[k] % 8;
+      for (CornerId k : inc.span(NodeId(v))) {
+        const uint32_t h = hex_of(k).idx(), j = local_corner(k);
         for (int i = 0; i < 3; ++i)
           (void)nbrs.push_back(m.hexes[HexId(h)].n[hex::kCornerNeighbours[j][i]].idx());
       }
@@ -677,8 +666,8 @@ struct Smoother {
     if (!nr) return false;
     Vec<uint32_t> hs(m.xyz.raw().alloc());
     for (int i = 0; i < nr; ++i)
-      for (uint32_t k = start[R[i]]; k < start[R[i] + 1]; ++k)
-        if (!hs.push_back(corners[k] / 8)) return false;
+      for (CornerId k : inc.span(NodeId(R[i])))
+        if (!hs.push_back(hex_of(k).idx())) return false;
     std::sort(hs.begin(), hs.end());
     const size_t nh = static_cast<size_t>(std::unique(hs.begin(), hs.end()) - hs.begin());
     Vec<uint8_t> pos0(m.xyz.raw().alloc());
@@ -802,8 +791,8 @@ struct Smoother {
       const double moved = std::sqrt(dot(x, x));
       worst = fmax(worst, moved);
       if (moved > o.tolerance)
-        for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-          const Hex8& hx = m.hexes[HexId(corners[k] / 8)];
+        for (CornerId k : inc.span(NodeId(v))) {
+          const Hex8& hx = m.hexes[hex_of(k)];
           for (int c = 0; c < 8; ++c)
             if (free_node(hx.n[c].idx())) active[hx.n[c].idx()] = 1;
         }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stc/dual/node_hexes.h"
 #include "stc/geom/quality.h"
 
 namespace stc {
@@ -191,33 +192,18 @@ Status place_on_input_surface(IdVec<NodeId, Vec3>& xyz, const IdVec<QuadId, Quad
     xyz[NodeId(v)] = q;
     ++r.placed;
   }
-  // Hexes at each node to place (for the guard).
-  Vec<uint32_t> hstart(al), hlist(al);
-  if (hexes) {
-    for (const Hex8& h : *hexes)
-      for (int i = 0; i < 8; ++i)
-        if (!h.n[i].valid() || h.n[i].idx() >= nn)
-          return d.fail(Status::index_out_of_range, "a hex node is outside 1..%zu", nn);
-    if (!hstart.assign(nn + 1, 0)) return d.fail(Status::out_of_memory, "out of memory for node hexes");
-    for (const Hex8& h : *hexes)
-      for (int i = 0; i < 8; ++i)
-        if (role[h.n[i].idx()] == 2) ++hstart[h.n[i].idx() + 1];
-    for (size_t v = 0; v < nn; ++v) hstart[v + 1] += hstart[v];
-    Vec<uint32_t> fill(al);
-    if (!hlist.resize(hstart[nn]) || !fill.copy_from(hstart))
-      return d.fail(Status::out_of_memory, "out of memory for node hexes");
-    for (uint32_t k = 0; k < hexes->size(); ++k)
-      for (int i = 0; i < 8; ++i) {
-        const uint32_t v = (*hexes)[k].n[i].idx();
-        if (role[v] == 2) hlist[fill[v]++] = k;
-      }
+  // Hexes at each node (for the guard).
+  NodeHexes hexes_at;
+  hexes_at.set_alloc(al);
+  if (hexes) {  // a hex node outside 1..nn is index_out_of_range, naming the hex
+    STC_TRY(build_node_hexes(hex_span(hexes->data(), hexes->size(), nn), hexes_at, d));
   }
   const auto worst_at = [&](uint32_t v) {
     double lo = INFINITY;
-    for (uint32_t k = hstart[v]; k < hstart[v + 1]; ++k) {
-      const Hex8& h = (*hexes)[hlist[k]];
+    for (HexId h : hexes_at.span(NodeId(v))) {
+      const Hex8& hx = (*hexes)[h.idx()];
       Vec3 p[8];
-      for (int i = 0; i < 8; ++i) p[i] = xyz[h.n[i]];
+      for (int i = 0; i < 8; ++i) p[i] = xyz[hx.n[i]];
       lo = fmin(lo, hex_scaled_jacobian(p));
     }
     return lo;

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "stc/core/hex_table.h"
+#include "stc/dual/node_hexes.h"
 
 namespace stc {
 namespace {
@@ -42,14 +43,13 @@ Status count_folds(const Hex8* hexes, size_t nh, const NodeId* map, size_t num_n
   Vec<SideKey> sides(a);
   Vec<HexKey> hk(a);
   Vec<uint32_t> node_hexes(a);
-  if (!sides.reserve(6 * nh) || !hk.reserve(nh) || !node_hexes.assign(num_nodes, 0))
+  if (!sides.reserve(6 * nh) || !hk.reserve(nh))
     return d.fail(Status::out_of_memory, "out of memory counting folds of %zu hexes", nh);
+  STC_TRY(count_node_hexes(hex_span(hexes, nh, num_nodes), map, node_hexes, d));
   for (size_t h = 0; h < nh; ++h) {
     uint32_t c8[8];
     for (int k = 0; k < 8; ++k) c8[k] = node(hexes[h].n[k]).idx();
     std::sort(c8, c8 + 8);
-    for (int k = 0; k < 8; ++k)
-      if ((k == 0 || c8[k] != c8[k - 1]) && c8[k] < num_nodes) ++node_hexes[c8[k]];
     if (!hk.push_back(HexKey{pack4(c8), pack4(c8 + 4)}))
       return d.fail(Status::out_of_memory, "out of memory counting folds");
     for (uint32_t f = 0; f < 6; ++f) {

@@ -10,6 +10,7 @@
 
 #include "stc/check/check.h"
 #include "stc/core/union_find.h"
+#include "stc/dual/node_hexes.h"
 #include "stc/geom/mesh_check.h"
 #include "stc/weave/weave.h"
 #include "stc/wedge/wedge.h"
@@ -68,36 +69,16 @@ struct BoundaryCheck {
 
 class Cavity {
  public:
-  Cavity(Stc& s) : s_(s), in_(s.alloc()), star_start_(s.alloc()), star_(s.alloc()),
-                   list_(s.alloc()), bq_(s.alloc()), bad_(s.alloc()), bad_edges_(s.alloc()),
-                   local_(s.alloc()) {}
+  Cavity(Stc& s) : s_(s), in_(s.alloc()), list_(s.alloc()), bq_(s.alloc()), bad_(s.alloc()),
+                   bad_edges_(s.alloc()), local_(s.alloc()) {
+    star_.set_alloc(s.alloc());
+  }
 
   Status init(Diag& d) {
-    const uint32_t nh = uint32_t(s_.hex_nodes.size()), nn = uint32_t(s_.node_xyz.size());
-    if (!in_.assign(nh, 0) || !star_start_.assign(size_t(nn) + 1, 0))
+    if (!in_.assign(s_.hex_nodes.size(), 0))
       return d.fail(Status::out_of_memory, "out of memory starting a cavity");
     // node -> live hexes, each hex once per distinct node (a wedge repeats its apex).
-    for (int pass = 0; pass < 2; ++pass) {
-      Vec<uint32_t> fill(s_.alloc());
-      if (pass == 1) {
-        for (uint32_t v = 0; v < nn; ++v) star_start_[v + 1] += star_start_[v];
-        if (!star_.assign(star_start_[nn], 0) || !fill.copy_from(star_start_))
-          return d.fail(Status::out_of_memory, "out of memory listing node stars");
-      }
-      for (uint32_t h = 0; h < nh; ++h) {
-        if (!(s_.hex_flags[HexId(h)] & kHexAlive)) continue;
-        const Hex8& hx = s_.hex_nodes[HexId(h)];
-        for (int i = 0; i < 8; ++i) {
-          bool seen = false;
-          for (int j = 0; j < i; ++j) seen = seen || hx.n[j] == hx.n[i];
-          if (seen) continue;
-          const uint32_t v = hx.n[i].idx();
-          if (pass == 0) ++star_start_[v + 1];
-          else star_[fill[v]++] = h;
-        }
-      }
-    }
-    return Status::ok;
+    return build_node_hexes(live_hexes(s_), star_, d);
   }
 
   Status add(uint32_t h, Diag& d) {
@@ -107,7 +88,7 @@ class Cavity {
     return Status::ok;
   }
   Status add_star(uint32_t v, Diag& d) {
-    for (uint32_t k = star_start_[v]; k < star_start_[v + 1]; ++k) STC_TRY(add(star_[k], d));
+    for (HexId h : star_.span(NodeId(v))) STC_TRY(add(h.idx(), d));
     return Status::ok;
   }
   // Hexes of v's star (with b: of those, the hexes also holding node b: the ring of edge v-b)
@@ -120,13 +101,12 @@ class Cavity {
   }
   uint32_t star_new(uint32_t v, uint32_t b = kNone) const {
     uint32_t n = 0;
-    for (uint32_t k = star_start_[v]; k < star_start_[v + 1]; ++k)
-      n += in_[star_[k]] == 0 && holds(star_[k], b);
+    for (HexId h : star_.span(NodeId(v))) n += in_[h.idx()] == 0 && holds(h.idx(), b);
     return n;
   }
   Status add_edge_ring(uint32_t a, uint32_t b, Diag& d) {
-    for (uint32_t k = star_start_[a]; k < star_start_[a + 1]; ++k)
-      if (holds(star_[k], b)) STC_TRY(add(star_[k], d));
+    for (HexId h : star_.span(NodeId(a)))
+      if (holds(h.idx(), b)) STC_TRY(add(h.idx(), d));
     return Status::ok;
   }
   Status add_ring(Diag& d) {
@@ -329,7 +309,7 @@ class Cavity {
  private:
   Stc& s_;
   Vec<uint8_t> in_;
-  Vec<uint32_t> star_start_, star_;
+  NodeHexes star_;
   Vec<uint32_t> list_;
   Vec<BQuad> bq_;
   Vec<uint32_t> bad_;

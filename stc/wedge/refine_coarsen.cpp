@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "stc/check/check.h"
+#include "stc/dual/node_hexes.h"
 #include "stc/geom/mesh_check.h"
 #include "stc/geom/quality.h"
 #include "stc/geom/smooth.h"
@@ -209,34 +210,21 @@ void relax_boundary(Stc& s, const OldSurface& old, const Vec<uint8_t>& region,
                     const Vec<uint8_t>& surf, const Vec<uint8_t>& feat, uint32_t iterations,
                     Alloc& a) {
   const size_t nn = s.node_xyz.size();
-  // Node -> hexes and node -> surface neighbours, for the region's surface nodes only.
-  Vec<uint32_t> hstart(a), hitems(a), nstart(a), nitems(a);
-  if (!hstart.assign(nn + 1, 0u) || !nstart.assign(nn + 1, 0u)) return;
+  // Node -> live hexes, and node -> surface neighbours for the region's surface nodes only.
   auto wanted = [&](uint32_t v) { return region[v] && surf[v] && !feat[v]; };
-  for (HexId h : s.hex_nodes.ids()) {
-    if (!alive(s, h)) continue;
-    for (int i = 0; i < 8; ++i)
-      if (wanted(s.hex_nodes[h].n[i].idx())) ++hstart[s.hex_nodes[h].n[i].idx() + 1];
-  }
+  NodeHexes hexes_at;
+  hexes_at.set_alloc(a);
+  Diag why;
+  if (build_node_hexes(live_hexes(s), hexes_at, why) != Status::ok) return;
+  Vec<uint32_t> nstart(a), nitems(a);
+  if (!nstart.assign(nn + 1, 0u)) return;
   for (QuadId q : s.quad_nodes.ids())
     for (int i = 0; i < 4; ++i)
       if (wanted(s.quad_nodes[q].n[i].idx())) nstart[s.quad_nodes[q].n[i].idx() + 1] += 2;
-  for (size_t v = 0; v < nn; ++v) {
-    hstart[v + 1] += hstart[v];
-    nstart[v + 1] += nstart[v];
-  }
-  if (!hitems.resize(hstart[nn]) || !nitems.resize(nstart[nn])) return;
-  Vec<uint32_t> hc(a), nc(a);
-  if (!hc.copy_from(hstart) || !nc.copy_from(nstart)) return;
-  for (HexId h : s.hex_nodes.ids()) {
-    if (!alive(s, h)) continue;
-    for (int i = 0; i < 8; ++i) {
-      const uint32_t v = s.hex_nodes[h].n[i].idx();
-      bool dup = false;
-      for (uint32_t k = hstart[v]; k < hc[v]; ++k) dup |= hitems[k] == h.idx();
-      if (wanted(v) && !dup) hitems[hc[v]++] = h.idx();
-    }
-  }
+  for (size_t v = 0; v < nn; ++v) nstart[v + 1] += nstart[v];
+  if (!nitems.resize(nstart[nn])) return;
+  Vec<uint32_t> nc(a);
+  if (!nc.copy_from(nstart)) return;
   for (QuadId q : s.quad_nodes.ids())
     for (int i = 0; i < 4; ++i) {
       const uint32_t v = s.quad_nodes[q].n[i].idx();
@@ -246,9 +234,9 @@ void relax_boundary(Stc& s, const OldSurface& old, const Vec<uint8_t>& region,
     }
   auto worst = [&](uint32_t v) {
     double mn = 2;
-    for (uint32_t k = hstart[v]; k < hc[v]; ++k) {
+    for (HexId h : hexes_at.span(NodeId(v))) {
       Vec3 p[8];
-      const Hex8& hx = s.hex_nodes[HexId(hitems[k])];
+      const Hex8& hx = s.hex_nodes[h];
       for (int i = 0; i < 8; ++i) p[i] = s.node_xyz[hx.n[i]];
       mn = std::fmin(mn, geom::hex_scaled_jacobian(p));
     }
