@@ -358,8 +358,8 @@ Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckRep
     if (cs.empty()) continue;
     verts.clear();
     edges.clear();
-    for (CornerId k : cs) {
-      const uint32_t h = hex_of(k).idx(), c = local_corner(k);
+    for (CornerId hc : cs) {
+      const uint32_t h = hex_of(hc).idx(), c = local_corner(hc);
       uint32_t t[3];
       for (int k = 0; k < 3; ++k) t[k] = node_of(m, h, hex::kCornerNeighbours[c][k]);
       for (int k = 0; k < 3; ++k) {
