@@ -111,6 +111,18 @@ class Vec {
     o = static_cast<Vec&&>(*this);
     *this = static_cast<Vec&&>(t);
   }
+  // Takes over o's block (items of another type of the same size), empty: a scratch array
+  // whose pages are already touched serves again under another item type. o is left empty.
+  template <class U>
+  void adopt_storage(Vec<U>& o) {
+    static_assert(sizeof(U) == sizeof(T), "adopt_storage keeps the block's item size");
+    reset();
+    alloc_ = o.alloc_;
+    p_ = reinterpret_cast<T*>(o.p_);
+    cap_ = o.cap_;
+    o.p_ = nullptr;
+    o.n_ = o.cap_ = 0;
+  }
 
   size_t size() const { return n_; }
   bool empty() const { return n_ == 0; }
@@ -126,6 +138,8 @@ class Vec {
   const T* end() const { return p_ + n_; }
 
  private:
+  template <class U>
+  friend class Vec;
   Alloc* alloc_;
   T* p_ = nullptr;
   size_t n_ = 0, cap_ = 0;

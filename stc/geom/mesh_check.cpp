@@ -339,12 +339,11 @@ Status check_boundary(const Mesh& m, const Vec<uint32_t>& face_nbr, Vec<uint8_t>
 // Vertex links exactly as hexcheck.py builds them: one triangle (the three corner neighbours)
 // per hex corner at the node; a boundary node's link must be a connected disk (chi 1, some
 // link edges once, none more than twice), an interior node's a connected sphere (chi 2).
-Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckReport& r, Diag& d) {
+Status check_vertex_links(const Mesh& m, const Vec<uint8_t>& flags, MeshCheckReport& r,
+                          NodeCorners& inc, Diag& d) {
   Alloc& a = m.xyz.raw().alloc();
   Vec<uint32_t> verts(a), parent(a);
   Vec<uint64_t> edges(a);
-  NodeCorners inc;
-  inc.set_alloc(a);
   STC_TRY(build_node_corners(hex_span(m), inc, d));
   auto find = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
@@ -698,9 +697,10 @@ Status check_hex_mesh(const Mesh& mesh, const Mesh* surface, MeshCheckReport& r,
   count_doublets(mesh, face_nbr, r);
   STC_TRY(check_edges(mesh, face_nbr, r, start, items, d));
   STC_TRY(check_boundary(mesh, face_nbr, flags, r, d));
-  start.reset();  // the vertex links group the corners in a table of their own
-  items.reset();
-  STC_TRY(check_vertex_links(mesh, flags, r, d));
+  NodeCorners inc;  // in the scratch's blocks (8 of its 12 items per hex): no new pages
+  inc.start.swap(start);
+  inc.items.adopt_storage(items);
+  STC_TRY(check_vertex_links(mesh, flags, r, inc, d));
 
   r.euler = static_cast<int64_t>(r.used_nodes) - static_cast<int64_t>(r.edges) +
             static_cast<int64_t>(r.faces) - static_cast<int64_t>(nh);
