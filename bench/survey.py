@@ -16,7 +16,8 @@ def main():
     ap.add_argument("--stc", default=os.path.join(here, "..", "build", "bin", "stc"))
     ap.add_argument("--shared", default=os.path.join(here, "..", "..", "shared"))
     ap.add_argument("--set", default="plantri,gmsh", help="plantri, gmsh or both")
-    ap.add_argument("--max-seconds", default="30", help="wall-clock limit per surface (0: none)")
+    ap.add_argument("--max-seconds", help="wall-clock limit per surface (0: none; default 30 "
+                    "unless --max-cpu-seconds is given)")
     ap.add_argument("--max-cpu-seconds", help="CPU-time limit per surface (stc weave "
                     "--max-cpu-seconds): unlike the wall-clock one, the same on a loaded machine")
     ap.add_argument("--json-out", help="write every report as one JSON list here")
@@ -34,7 +35,8 @@ def main():
     for f in files:
         name = os.path.splitext(os.path.basename(f))[0]
         out = os.path.join(tmp, name + ".exo")
-        cmd = [a.stc, "weave", f, "-o", out, "--force", "--json", "--max-seconds", a.max_seconds]
+        wall = a.max_seconds if a.max_seconds is not None else ("0" if a.max_cpu_seconds else "30")
+        cmd = [a.stc, "weave", f, "-o", out, "--force", "--json", "--max-seconds", wall]
         if a.max_cpu_seconds is not None:
             cmd += ["--max-cpu-seconds", a.max_cpu_seconds]
         cmd += a.extra
