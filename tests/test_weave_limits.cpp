@@ -100,13 +100,19 @@ TEST_CASE("weave stops: a cancel at the first progress call with hexes gives tho
   stc_context_destroy(ctx);
 }
 
-TEST_CASE("weave stops: a wall-clock limit passed after progress was reported names the hexes made, as the report does") {
+// A 20^3 box woven under a limit (`max_seconds` or `max_cpu_seconds`) that the progress
+// callback spends, spinning `spin` s of clock `id` at its first call with hexes: the message
+// (starting `prefix`) names at least the hexes the callback saw, as the report does. Skipped
+// when the limit passed before that call (a machine so loaded that the surface checks took it).
+static void check_limit_spent_by_callback(clockid_t id, double spin, double max_seconds,
+                                          double max_cpu_seconds, const std::string& prefix) {
   stc_context* ctx = box_context(20);
   Stop stop;
-  stop.id = CLOCK_MONOTONIC;
-  stop.spin = 0.6;
+  stop.id = id;
+  stop.spin = spin;
   stc_weave_options o = options();
-  o.max_seconds = 0.5;
+  o.max_seconds = max_seconds;
+  o.max_cpu_seconds = max_cpu_seconds;
   o.progress = stop_cb;
   o.progress_user = &stop;
   stc_weave_report r = fresh_report();
@@ -114,19 +120,21 @@ TEST_CASE("weave stops: a wall-clock limit passed after progress was reported na
   const std::string msg = stc_errmsg(ctx);
   CAPTURE(msg);
   if (s != STC_ERROR_LIMIT_EXCEEDED || stop.first_hexes == 0) {
-    // Only when the limit passed before the first progress call with hexes (a machine so
-    // loaded that the surface checks took half a second).
     MESSAGE("skipped: the limit did not hit after progress was reported: " << msg);
     stc_context_destroy(ctx);
     return;
   }
-  const long n = number_after(msg, "time limit of 0.5 s reached after ");
-  CHECK(msg.find("CPU") == std::string::npos);
+  const long n = number_after(msg, prefix);
+  CHECK(msg.find(prefix) == 0);  // the wall-clock message does not say "CPU"
   CHECK(n >= (long)stop.first_hexes);
   CHECK(n > 0);
   CHECK(r.stage == STC_STAGE_NOT_WOVEN);
   CHECK((long)r.hexes == n);
   stc_context_destroy(ctx);
+}
+
+TEST_CASE("weave stops: a wall-clock limit passed after progress was reported names the hexes made, as the report does") {
+  check_limit_spent_by_callback(CLOCK_MONOTONIC, 0.6, 0.5, 0, "time limit of 0.5 s reached after ");
 }
 
 TEST_CASE("weave stops: max_cpu_seconds far below the need is LIMIT_EXCEEDED, the message naming the CPU limit and the hexes") {
@@ -166,27 +174,8 @@ TEST_CASE("weave stops: max_cpu_seconds far below the need is LIMIT_EXCEEDED, th
 
 TEST_CASE("weave stops: a CPU limit spent by the progress callback ends the weave after the hexes it saw") {
   // The callback runs on the weaving thread: its CPU counts.
-  stc_context* ctx = box_context(20);
-  Stop stop;
-  stop.id = CLOCK_THREAD_CPUTIME_ID;
-  stop.spin = 0.3;
-  stc_weave_options o = options();
-  o.max_cpu_seconds = 0.25;
-  o.progress = stop_cb;
-  o.progress_user = &stop;
-  stc_weave_report r = fresh_report();
-  const stc_status s = stc_weave(ctx, &o, &r);
-  const std::string msg = stc_errmsg(ctx);
-  CAPTURE(msg);
-  if (s != STC_ERROR_LIMIT_EXCEEDED || stop.first_hexes == 0) {
-    MESSAGE("skipped: the limit did not hit after progress was reported: " << msg);
-    stc_context_destroy(ctx);
-    return;
-  }
-  const long n = number_after(msg, "CPU time limit of 0.25 s reached after ");
-  CHECK(n >= (long)stop.first_hexes);
-  CHECK((long)r.hexes == n);
-  stc_context_destroy(ctx);
+  check_limit_spent_by_callback(CLOCK_THREAD_CPUTIME_ID, 0.3, 0, 0.25,
+                                "CPU time limit of 0.25 s reached after ");
 }
 
 TEST_CASE("weave stops: a caller whose options end before max_cpu_seconds gets no CPU limit") {
