@@ -525,13 +525,6 @@ Status mesh_from_stc(const stc::Stc& s, stc::Mesh& m, stc::Diag& d) {
   return Status::ok;
 }
 
-// Wall-clock seconds, for the host's time limit.
-double now_seconds() {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 // Forwards weave progress to the host and enforces the time limits (the weaver checks them
 // between operations too; this catches them at the progress calls).
 struct ProgressBridge {
@@ -821,10 +814,10 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   if (st == Status::ok && memo && memo->options.laplacian_iterations == so.laplacian_iterations &&
       memo->options.max_iterations == so.max_iterations && memo->options.tolerance == so.tolerance &&
       memo_matches(memo, *m)) {
-    const double t0 = now_seconds();
+    const double t0 = stc::wall_seconds();
     if (!m->xyz.copy_from(memo->after)) st = ctx->diag.fail(Status::out_of_memory, "out of memory");
     r = memo->report;
-    r.seconds = now_seconds() - t0;  // the work done in this call
+    r.seconds = stc::wall_seconds() - t0;  // the work done in this call
   } else if (st == Status::ok) {
     st = smooth_on_surface(*m, ctx->input_surface, so, r, ctx->alloc, ctx->diag);
   }
@@ -1125,7 +1118,7 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   stc::geom::QualityStats q;
   stc::geom::mesh_quality(m, q);
   if (t.shape.fixed_bad == 0 && q.inverted == 0) return Status::ok;
-  const double t0 = now_seconds();
+  const double t0 = stc::wall_seconds();
   stc::geom::SmoothOptions so;
   so.laplacian_iterations = 20;  // stc_smooth's defaults
   stc::geom::SmoothReport r;
@@ -1202,7 +1195,7 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   }
   destroy(a, surface);
   destroy(a, cur);
-  t.seconds = now_seconds() - t0;
+  t.seconds = stc::wall_seconds() - t0;
   if (st == Status::out_of_memory || st == Status::limit_exceeded) return st;
   d.clear();  // a pillow that failed its checks is not kept, and is no failure of the weave
   if (best == made && made > 0) {

@@ -1302,20 +1302,16 @@ Status Weaver::rate_closing(const Vec<Op>& path, int* rank, bool* stop) {
   // A closing without wedges is checked (strictly, as the weave's result is): the search from a
   // layer met wedge-free closings with a face digon on c3_F14_00017 in preserving mode, which
   // failed the whole weave with invalid_stc. Invalid, it rates kRankInvalid.
-  if (!wedges) {
-    return check_closing(path, rank);
-  }
-  if (!opt_.resolve || trials_left_ == 0) {
-    STC_TRY(test_volume(&path, rank));  // checked only: rank 3, or kRankInvalid
-    if (!opt_.resolve && *rank == 3) *rank = 0;
-    *stop = true;
-    return Status::ok;
-  }
+  if (!wedges) return check_closing(path, rank);
+  // Without trials left (or without resolution) the closing is only checked: the first valid
+  // one ends the search, as the best the search can still learn of is its validity.
+  const bool tries = opt_.resolve && trials_left_ > 0;
   STC_TRY(test_volume(&path, rank));
+  if (!opt_.resolve && *rank == 3) *rank = 0;  // valid; the ranks of trials do not apply
   // The fill way keeps its first closing: a trial of its hundreds of hexes and tens of wedges
   // costs seconds, and its search's later closings are the same volume but for a few hexes
   // (sphere_fine: two more trials of 947 hexes, 36 wedges, none resolving, the first kept).
-  if (fill_way_) *stop = true;
+  if (!tries || fill_way_) *stop = true;
   return Status::ok;
 }
 
