@@ -953,9 +953,90 @@ Status check_loops(const Stc& s, uint32_t flags, Diag& d) {
   return Status::ok;
 }
 
-// The 3-cells: the hex corners at each node must be connected through the faces at the node,
-// and the link (V 2-cells, E faces, F corners at the node) a sphere or a disk.
-Status check_vertex_links(const Stc& s, Diag& d) {
+}  // namespace
+
+const char* local_face_name(uint32_t f) { return f < 6 ? kFaceNames[f] : "?"; }
+
+Status check_links(const Stc& s, bool allow_open, Diag& d) {
+  const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
+  const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
+  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
+  if (s.hex_nodes.size() > 0x7fffffffu / 6u)
+    return d.fail(Status::limit_exceeded, "%zu hexes: at most %u are supported", s.hex_nodes.size(),
+                  0x7fffffffu / 6u);
+  if (s.link.size() != size_t(nh) * 6 || s.hex_flags.size() != nh || s.hex_block.size() != nh ||
+      s.quad_link.size() != nq)
+    return broken(
+        d, "sizes", "%u hexes with %zu links, %zu flags, %zu blocks; %u quads with %zu quad links",
+        nh, s.link.size(), s.hex_flags.size(), s.hex_block.size(), nq, s.quad_link.size());
+  for (uint32_t h = 0; h < nh; ++h) {
+    if (!alive(s, h)) continue;
+    const Hex8& hx = s.hex_nodes[HexId(h)];
+    for (int i = 0; i < 8; ++i)
+      if (!hx.n[i].valid() || hx.n[i].idx() >= nn)
+        return broken(d, "hex-nodes", "hex %u corner %d is node %lld, outside 1..%u", h + 1, i + 1,
+                      hx.n[i].valid() ? (long long)hx.n[i].idx() + 1 : -1LL, nn);
+    for (uint32_t f = 0; f < 6; ++f) {
+      const uint32_t hf = h * 6 + f;
+      const Link l = s.link[HalfFaceId(hf)];
+      if (l.is_open()) {
+        if (!allow_open) return broken(d, "no-open-link", "%s is linked to nothing", HfText(hf).s);
+      } else if (l.is_quad()) {
+        if (l.quad().idx() >= nq)
+          return broken(d, "link-range", "%s links to quad %u of %u", HfText(hf).s,
+                        l.quad().idx() + 1, nq);
+        if (s.quad_link[l.quad()] != HalfFaceId(hf))
+          return broken(d, "quad-link-symmetry", "%s links to quad %u which is on %s", HfText(hf).s,
+                        l.quad().idx() + 1,
+                        s.quad_link[l.quad()].valid() ? HfText(s.quad_link[l.quad()].idx()).s
+                                                      : "no hex side");
+      } else {
+        const uint32_t t = l.half_face().idx();
+        if (t >= nh * 6)
+          return broken(d, "link-range", "%s links to half-face %u of %u", HfText(hf).s, t + 1,
+                        nh * 6);
+        if (t == hf) return broken(d, "link-self", "%s links to itself", HfText(hf).s);
+        if (!alive(s, t / 6))
+          return broken(d, "link-dead", "%s links to removed hex %u", HfText(hf).s, t / 6 + 1);
+        const Link back = s.link[HalfFaceId(t)];
+        if (!(back == Link::to(HalfFaceId(hf))))
+          return broken(d, "link-symmetry", "%s links to %s which links to %s", HfText(hf).s,
+                        HfText(t).s, LinkText(back).s);
+      }
+    }
+  }
+  for (uint32_t q = 0; q < nq; ++q) {
+    const Quad4& qd = s.quad_nodes[QuadId(q)];
+    for (int i = 0; i < 4; ++i)
+      if (!qd.n[i].valid() || qd.n[i].idx() >= nn)
+        return broken(d, "quad-nodes", "quad %u corner %d is outside the %u nodes", q + 1, i + 1,
+                      nn);
+    const HalfFaceId hf = s.quad_link[QuadId(q)];
+    if (!hf.valid()) continue;
+    if (hf.idx() >= nh * 6 || !alive(s, hf.idx() / 6))
+      return broken(d, "quad-link-symmetry", "quad %u is on half-face %u, not a live hex side",
+                    q + 1, hf.idx() + 1);
+    if (!(s.link[hf] == Link::to(QuadId(q))))
+      return broken(d, "quad-link-symmetry", "quad %u is on %s which links to %s", q + 1,
+                    HfText(hf.idx()).s, LinkText(s.link[hf]).s);
+  }
+  return Status::ok;
+}
+
+// Strict: the face digon check_corners_and_faces found first (node order), if any.
+static Status check_face_digons(const Digons& dg, Diag& d) {
+  if (dg.out_of_memory) return d.fail(Status::out_of_memory, "out of memory checking face digons");
+  if (!dg.found) return Status::ok;
+  const DigonKey &x = dg.x, &y = dg.y;
+  const uint32_t v = dg.v;
+  return broken(d, "face-digon",
+                "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
+                "and %u-%u",
+                x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, v + 1, x.a + 1,
+                v + 1, x.b + 1);
+}
+
+Status check_vertex_links(const Stc& s, const uint8_t* skip_node, Diag& d) {
   const DualIndex& D = s.dual;
   const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
   const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
@@ -1046,6 +1127,7 @@ Status check_vertex_links(const Stc& s, Diag& d) {
     const Hex8& hx = s.hex_nodes[HexId(h)];
     for (uint32_t c = 0; c < 8; ++c) {
       const uint32_t v = hx.n[c].idx(), r = uf_find(p, h * 8 + c);
+      if (skip_node && skip_node[v]) continue;
       if (first[v] == kNone) {
         first[v] = r;
       } else if (first[v] != r) {
@@ -1057,7 +1139,7 @@ Status check_vertex_links(const Stc& s, Diag& d) {
     }
   }
   for (uint32_t v = 0; v < nn; ++v) {
-    if (first[v] == kNone) continue;
+    if (first[v] == kNone) continue;  // no live hex, or skipped
     const int want = bnd[v] ? 2 : 4;
     if (chi2[v] != want)
       return broken(d, "vertex-link",
@@ -1067,89 +1149,6 @@ Status check_vertex_links(const Stc& s, Diag& d) {
                     bnd[v] ? "disk" : "sphere");
   }
   return Status::ok;
-}
-
-}  // namespace
-
-const char* local_face_name(uint32_t f) { return f < 6 ? kFaceNames[f] : "?"; }
-
-Status check_links(const Stc& s, bool allow_open, Diag& d) {
-  const uint32_t nh = static_cast<uint32_t>(s.hex_nodes.size());
-  const uint32_t nq = static_cast<uint32_t>(s.quad_nodes.size());
-  const uint32_t nn = static_cast<uint32_t>(s.node_xyz.size());
-  if (s.hex_nodes.size() > 0x7fffffffu / 6u)
-    return d.fail(Status::limit_exceeded, "%zu hexes: at most %u are supported", s.hex_nodes.size(),
-                  0x7fffffffu / 6u);
-  if (s.link.size() != size_t(nh) * 6 || s.hex_flags.size() != nh || s.hex_block.size() != nh ||
-      s.quad_link.size() != nq)
-    return broken(
-        d, "sizes", "%u hexes with %zu links, %zu flags, %zu blocks; %u quads with %zu quad links",
-        nh, s.link.size(), s.hex_flags.size(), s.hex_block.size(), nq, s.quad_link.size());
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, h)) continue;
-    const Hex8& hx = s.hex_nodes[HexId(h)];
-    for (int i = 0; i < 8; ++i)
-      if (!hx.n[i].valid() || hx.n[i].idx() >= nn)
-        return broken(d, "hex-nodes", "hex %u corner %d is node %lld, outside 1..%u", h + 1, i + 1,
-                      hx.n[i].valid() ? (long long)hx.n[i].idx() + 1 : -1LL, nn);
-    for (uint32_t f = 0; f < 6; ++f) {
-      const uint32_t hf = h * 6 + f;
-      const Link l = s.link[HalfFaceId(hf)];
-      if (l.is_open()) {
-        if (!allow_open) return broken(d, "no-open-link", "%s is linked to nothing", HfText(hf).s);
-      } else if (l.is_quad()) {
-        if (l.quad().idx() >= nq)
-          return broken(d, "link-range", "%s links to quad %u of %u", HfText(hf).s,
-                        l.quad().idx() + 1, nq);
-        if (s.quad_link[l.quad()] != HalfFaceId(hf))
-          return broken(d, "quad-link-symmetry", "%s links to quad %u which is on %s", HfText(hf).s,
-                        l.quad().idx() + 1,
-                        s.quad_link[l.quad()].valid() ? HfText(s.quad_link[l.quad()].idx()).s
-                                                      : "no hex side");
-      } else {
-        const uint32_t t = l.half_face().idx();
-        if (t >= nh * 6)
-          return broken(d, "link-range", "%s links to half-face %u of %u", HfText(hf).s, t + 1,
-                        nh * 6);
-        if (t == hf) return broken(d, "link-self", "%s links to itself", HfText(hf).s);
-        if (!alive(s, t / 6))
-          return broken(d, "link-dead", "%s links to removed hex %u", HfText(hf).s, t / 6 + 1);
-        const Link back = s.link[HalfFaceId(t)];
-        if (!(back == Link::to(HalfFaceId(hf))))
-          return broken(d, "link-symmetry", "%s links to %s which links to %s", HfText(hf).s,
-                        HfText(t).s, LinkText(back).s);
-      }
-    }
-  }
-  for (uint32_t q = 0; q < nq; ++q) {
-    const Quad4& qd = s.quad_nodes[QuadId(q)];
-    for (int i = 0; i < 4; ++i)
-      if (!qd.n[i].valid() || qd.n[i].idx() >= nn)
-        return broken(d, "quad-nodes", "quad %u corner %d is outside the %u nodes", q + 1, i + 1,
-                      nn);
-    const HalfFaceId hf = s.quad_link[QuadId(q)];
-    if (!hf.valid()) continue;
-    if (hf.idx() >= nh * 6 || !alive(s, hf.idx() / 6))
-      return broken(d, "quad-link-symmetry", "quad %u is on half-face %u, not a live hex side",
-                    q + 1, hf.idx() + 1);
-    if (!(s.link[hf] == Link::to(QuadId(q))))
-      return broken(d, "quad-link-symmetry", "quad %u is on %s which links to %s", q + 1,
-                    HfText(hf.idx()).s, LinkText(s.link[hf]).s);
-  }
-  return Status::ok;
-}
-
-// Strict: the face digon check_corners_and_faces found first (node order), if any.
-static Status check_face_digons(const Digons& dg, Diag& d) {
-  if (dg.out_of_memory) return d.fail(Status::out_of_memory, "out of memory checking face digons");
-  if (!dg.found) return Status::ok;
-  const DigonKey &x = dg.x, &y = dg.y;
-  const uint32_t v = dg.v;
-  return broken(d, "face-digon",
-                "half-faces %u (hex %u face %u) and %u (hex %u face %u) share the edges %u-%u "
-                "and %u-%u",
-                x.hf, x.hf / 6 + 1, x.hf % 6 + 1, y.hf, y.hf / 6 + 1, y.hf % 6 + 1, v + 1, x.a + 1,
-                v + 1, x.b + 1);
 }
 
 Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
@@ -1163,7 +1162,7 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d) {
   STC_TRY(check_chords(s, flags, d));
   STC_TRY(check_sheets(s, d));
   STC_TRY(check_loops(s, flags, d));
-  if (!partial) STC_TRY(check_vertex_links(s, d));
+  if (!partial) STC_TRY(check_vertex_links(s, nullptr, d));
   if (flags & kCheckStrict) STC_TRY(check_face_digons(dg, d));
   return Status::ok;
 }

@@ -26,6 +26,13 @@ Status check_stc(const Stc& s, uint32_t flags, Diag& d);
 // agreement, no link to a removed hex or to itself. With allow_open, open links pass.
 Status check_links(const Stc& s, bool allow_open, Diag& d);
 
+// The 3-cells (check_stc's finished-mode 'vertex-link'): the hex corners at each node are
+// connected through the faces at the node, and the node's link (2-cells, faces and corners at
+// it) is a sphere, or a disk on the surface. Nodes with skip_node[v] != 0 are not checked
+// (check_wedge_state skips the nodes of wedge z faces); skip_node may be null, else it has one
+// entry per node. Needs s.dual_valid.
+Status check_vertex_links(const Stc& s, const uint8_t* skip_node, Diag& d);
+
 // "x-" ... "z+" for local faces 0..5.
 const char* local_face_name(uint32_t f);
 

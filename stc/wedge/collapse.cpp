@@ -547,72 +547,8 @@ Status check_wedge_state(const Stc& s, Diag& d) {
                       uint32_t(pairs[i] >> 32) + 1, uint32_t(pairs[i]) + 1);
     }
   }
-  // Vertex links away from the wedge faces (check_stc's finished-mode rule): the hex corners at
-  // a node connected through faces at the node, and 2 chi(link) = 4 (sphere) or 2 (disk).
-  Vec<uint32_t> parent(s.alloc()), first(s.alloc());
-  Vec<int32_t> chi2(s.alloc());
-  Vec<uint8_t> bnd(s.alloc());
-  if (!parent.resize(size_t(nh) * 8) || !first.assign(nn, kNone) || !chi2.assign(nn, 0) ||
-      !bnd.assign(nn, uint8_t(0)))
-    return d.fail(Status::out_of_memory, "out of memory checking vertex links");
-  uint32_t* p = parent.data();
-  for (uint32_t i = 0; i < nh * 8; ++i) p[i] = i;
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, HexId(h))) continue;
-    const Hex8& hx = s.hex_nodes[HexId(h)];
-    for (int c = 0; c < 8; ++c) chi2[hx.n[c].idx()] += 2;
-    for (uint32_t f = 0; f < 6; ++f) {
-      const Link l = s.link[half_face(HexId(h), f)];
-      for (int i = 0; i < 4; ++i) {
-        const uint32_t c = hex::kFaceCorners[f][i], v = hx.n[c].idx();
-        if (!l.is_half_face()) {
-          chi2[v] -= 2;
-          bnd[v] = 1;
-          continue;
-        }
-        chi2[v] -= 1;
-        const HalfFaceId o = l.half_face();
-        const Hex8& ox = s.hex_nodes[hex_of(o)];
-        for (int k = 0; k < 4; ++k) {
-          const uint32_t c2 = hex::kFaceCorners[local_face(o)][k];
-          if (ox.n[c2].idx() == v) {
-            const uint32_t ra = uf_find(p, h * 8 + c), rb = uf_find(p, hex_of(o).idx() * 8 + c2);
-            if (ra != rb) p[ra < rb ? rb : ra] = ra < rb ? ra : rb;
-            break;
-          }
-        }
-      }
-    }
-  }
-  for (EdgeId e : D.edge_a.ids()) {
-    chi2[D.edge_a[e].idx()] += 2;
-    chi2[D.edge_b[e].idx()] += 2;
-  }
-  for (uint32_t h = 0; h < nh; ++h) {
-    if (!alive(s, HexId(h))) continue;
-    const Hex8& hx = s.hex_nodes[HexId(h)];
-    for (uint32_t c = 0; c < 8; ++c) {
-      const uint32_t v = hx.n[c].idx(), r = uf_find(p, h * 8 + c);
-      if (znode[v]) continue;
-      if (first[v] == kNone) first[v] = r;
-      else if (first[v] != r)
-        return d.fail(Status::invalid_stc,
-                      "invariant 'vertex-link' broken: node %u: its hexes form separate groups "
-                      "(hex %u is apart from hex %u)",
-                      v + 1, h + 1, first[v] / 8 + 1);
-    }
-  }
-  for (uint32_t v = 0; v < nn; ++v) {
-    if (first[v] == kNone || znode[v]) continue;
-    const int want = bnd[v] ? 2 : 4;
-    if (chi2[v] != want)
-      return d.fail(Status::invalid_stc,
-                    "invariant 'vertex-link' broken: node %u: link Euler characteristic %d%s, "
-                    "expected %d (a %s)",
-                    v + 1, chi2[v] / 2, (chi2[v] & 1) ? ".5" : "", want / 2,
-                    bnd[v] ? "disk" : "sphere");
-  }
-  return Status::ok;
+  // Vertex links away from the wedge faces (check_stc's finished-mode rule).
+  return check_vertex_links(s, znode.data(), d);
 }
 
 // ---- snapshot and primitives --------------------------------------------------------------------
