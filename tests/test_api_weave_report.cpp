@@ -9,38 +9,14 @@
 #include <string>
 
 #include "stc/stc.h"
+#include "tests/support/c_api.h"
 
 namespace {
 
-// A context holding the surface at path; null (the case is skipped) when the file is absent.
-stc_context* load(const std::string& path) {
-  FILE* probe = fopen(path.c_str(), "r");
-  if (!probe) {
-    MESSAGE("skipped: " << path << " is absent");
-    return nullptr;
-  }
-  fclose(probe);
-  stc_context* ctx = nullptr;
-  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
-  REQUIRE(stc_read_mesh(ctx, path.c_str(), STC_FORMAT_AUTO) == STC_OK);
-  return ctx;
-}
+using capi_test::dirty_report;
+using capi_test::load;
+using capi_test::weave_options;
 
-// A report whose every byte but struct_size is 0xab, so that what stc_weave writes shows.
-stc_weave_report dirty_report(size_t struct_size = sizeof(stc_weave_report)) {
-  stc_weave_report r;
-  memset(&r, 0xab, sizeof r);
-  r.struct_size = struct_size;
-  return r;
-}
-
-stc_weave_options options() {
-  stc_weave_options o;
-  memset(&o, 0, sizeof o);
-  o.struct_size = sizeof o;
-  o.allow_wedges = 1;
-  return o;
-}
 
 // The context still holds the quad surface (no hex mesh): nodes and quads as loaded.
 void check_surface_kept(stc_context* ctx, size_t nodes, size_t quads) {
@@ -93,7 +69,7 @@ TEST_CASE("weave report: a failure before the weave or in it is STC_STAGE_NOT_WO
   stc_context* ctx = load(STC_SOURCE_DIR "/examples/data/box_3x3x3.obj");
   if (!ctx) return;
   // Bad options: refused after the report's struct_size is checked, so the report is zeroed.
-  stc_weave_options bad = options();
+  stc_weave_options bad = weave_options();
   bad.resolve = 9;
   stc_weave_report r = dirty_report();
   CHECK(stc_weave(ctx, &bad, &r) == STC_ERROR_INVALID_ARGUMENT);
@@ -108,7 +84,7 @@ TEST_CASE("weave report: a failure before the weave or in it is STC_STAGE_NOT_WO
   CHECK(stc_weave(ctx, nullptr, &tiny) == STC_ERROR_INVALID_ARGUMENT);
   CHECK(memcmp(&tiny, &tiny0, sizeof tiny) == 0);
   // The weave stopped at 5 operations (the 3x3x3 box takes 28).
-  stc_weave_options few = options();
+  stc_weave_options few = weave_options();
   few.max_steps = 5;
   r = dirty_report();
   const stc_status s = stc_weave(ctx, &few, &r);
@@ -137,7 +113,7 @@ TEST_CASE("weave report: a failure before the weave or in it is STC_STAGE_NOT_WO
 TEST_CASE("weave report: STC_RESOLVE_NONE is STC_STAGE_WOVEN, with the woven figures and every wedge listed") {
   stc_context* ctx = load(STC_SHARED_DIR "/surfaces/plantri/c3_F10_00001.obj");
   if (!ctx) return;
-  stc_weave_options o = options();
+  stc_weave_options o = weave_options();
   o.resolve = STC_RESOLVE_NONE;
   stc_weave_report r = dirty_report();
   CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_UNSUPPORTED);
@@ -221,7 +197,7 @@ TEST_CASE("weave report: the validator's refusals of resolution steps are counte
   // knot search path (572 trials) whose surface the restore puts back is kept.
   stc_context* ctx = load(STC_SHARED_DIR "/surfaces/plantri/c3_F14_00010.obj");
   if (!ctx) return;
-  stc_weave_options o = options();
+  stc_weave_options o = weave_options();
   o.preserve_surface = 1;
   stc_weave_report r = dirty_report();
   REQUIRE_MESSAGE(stc_weave(ctx, &o, &r) == STC_OK, std::string(stc_errmsg(ctx)));

@@ -13,38 +13,14 @@
 #include <vector>
 
 #include "stc/stc.h"
-#include "tests/support/weave_surfaces.h"
+#include "tests/support/c_api.h"
 
 namespace {
 
-stc_context* box_context(int n) {
-  stc::Mesh mesh;
-  weave_test::make_box_surface(n, n, n, mesh);
-  std::vector<double> xyz;
-  std::vector<uint32_t> quads;
-  for (stc::NodeId v : mesh.xyz.ids()) xyz.insert(xyz.end(), {mesh.xyz[v].x, mesh.xyz[v].y, mesh.xyz[v].z});
-  for (stc::QuadId q : mesh.quads.ids())
-    for (int i = 0; i < 4; ++i) quads.push_back(mesh.quads[q].n[i].idx());
-  stc_context* ctx = nullptr;
-  REQUIRE(stc_context_create(nullptr, &ctx) == STC_OK);
-  REQUIRE(stc_load_surface(ctx, xyz.size() / 3, xyz.data(), quads.size() / 4, quads.data()) == STC_OK);
-  return ctx;
-}
+using capi_test::box_context;
+using capi_test::dirty_report;
+using capi_test::weave_options;
 
-stc_weave_options options() {
-  stc_weave_options o;
-  memset(&o, 0, sizeof o);
-  o.struct_size = sizeof o;
-  o.allow_wedges = 1;
-  return o;
-}
-
-stc_weave_report fresh_report() {
-  stc_weave_report r;
-  memset(&r, 0xab, sizeof r);
-  r.struct_size = sizeof r;
-  return r;
-}
 
 // The number after `before` in the message, or -1 when `before` is not in it.
 long number_after(const std::string& msg, const std::string& before) {
@@ -84,10 +60,10 @@ TEST_CASE("weave stops: a cancel at the first progress call with hexes gives tho
   stc_context* ctx = box_context(10);
   Stop stop;
   stop.cancel = true;
-  stc_weave_options o = options();
+  stc_weave_options o = weave_options();
   o.progress = stop_cb;
   o.progress_user = &stop;
-  stc_weave_report r = fresh_report();
+  stc_weave_report r = dirty_report();
   REQUIRE(stc_weave(ctx, &o, &r) == STC_ERROR_CANCELLED);
   const std::string msg = stc_errmsg(ctx);
   CAPTURE(msg);
@@ -110,12 +86,12 @@ static void check_limit_spent_by_callback(clockid_t id, double spin, double max_
   Stop stop;
   stop.id = id;
   stop.spin = spin;
-  stc_weave_options o = options();
+  stc_weave_options o = weave_options();
   o.max_seconds = max_seconds;
   o.max_cpu_seconds = max_cpu_seconds;
   o.progress = stop_cb;
   o.progress_user = &stop;
-  stc_weave_report r = fresh_report();
+  stc_weave_report r = dirty_report();
   const stc_status s = stc_weave(ctx, &o, &r);
   const std::string msg = stc_errmsg(ctx);
   CAPTURE(msg);
@@ -140,9 +116,9 @@ TEST_CASE("weave stops: a wall-clock limit passed after progress was reported na
 TEST_CASE("weave stops: max_cpu_seconds far below the need is LIMIT_EXCEEDED, the message naming the CPU limit and the hexes") {
   // A 60^3 box needs about 0.6 s of CPU in Release; 5 ms stops it in the weave.
   stc_context* ctx = box_context(60);
-  stc_weave_options o = options();
+  stc_weave_options o = weave_options();
   o.max_cpu_seconds = 0.005;
-  stc_weave_report r = fresh_report();
+  stc_weave_report r = dirty_report();
   CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
   std::string msg = stc_errmsg(ctx);
   CAPTURE(msg);
@@ -152,14 +128,14 @@ TEST_CASE("weave stops: max_cpu_seconds far below the need is LIMIT_EXCEEDED, th
   CHECK((long)r.hexes == n);
   // With a wall-clock limit far beyond: the CPU limit is still the one reached.
   o.max_seconds = 1000;
-  r = fresh_report();
+  r = dirty_report();
   CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
   msg = stc_errmsg(ctx);
   CHECK(number_after(msg, "CPU time limit of 0.005 s reached after ") == (long)r.hexes);
   // The other way round: the wall-clock limit, named without "CPU".
   o.max_seconds = 0.005;
   o.max_cpu_seconds = 1000;
-  r = fresh_report();
+  r = dirty_report();
   CHECK(stc_weave(ctx, &o, &r) == STC_ERROR_LIMIT_EXCEEDED);
   msg = stc_errmsg(ctx);
   CHECK(msg.find("CPU") == std::string::npos);
@@ -195,7 +171,7 @@ TEST_CASE("weave stops: a caller whose options end before max_cpu_seconds gets n
   o.boundary_pillow = 0;
   o.pillow_layers = 0;
   o.reweave_cavity = 0;
-  stc_weave_report r = fresh_report();
+  stc_weave_report r = dirty_report();
   CHECK_MESSAGE(stc_weave(ctx, &o, &r) == STC_OK, std::string(stc_errmsg(ctx)));
   CHECK(r.hexes == 64);
   CHECK(r.invalid_steps_undone == 0);

@@ -991,7 +991,9 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
     }
     const Clock::time_point tg = Clock::now();
     UntangleReport ur;
-    STC_TRY(untangle_mesh(m, held, o.untangle, ur, d));
+    UntangleOptions uo = o.untangle;
+    uo.limit = &limit;  // stopped by it, the call fails at the next check (over())
+    STC_TRY(untangle_mesh(m, held, uo, ur, d));
     ++r.global_untangles;
     r.global_steps += ur.lbfgs_steps;
     r.global_fixed_inverted = ur.fixed_inverted;
@@ -1111,7 +1113,7 @@ Status smooth_mesh(Mesh& m, const Vec<uint8_t>& fixed, const SmoothOptions& o, S
   if (timed_out != TimeLimit::none) {
     char what[64];
     return d.fail(Status::limit_exceeded,
-                  "smoothing stopped at its %s (the best state so far is kept)",
+                  "smoothing stopped at its %s",
                   limit.describe(timed_out, what, sizeof what));
   }
   return Status::ok;

@@ -201,7 +201,8 @@ Status untangle_mesh(Mesh& m, const Vec<uint8_t>& fixed, const UntangleOptions& 
   for (size_t i = 0; i < n; ++i) best[i] = u.x[i];
   // Garanzha's start: eps from the worst corner (tiny when nothing is badly inverted).
   double eps = std::sqrt(o.eps_min * o.eps_min + 0.04 * fmin(min_det, 0.0) * fmin(min_det, 0.0));
-  for (uint32_t outer = 0; outer < o.outer_iterations; ++outer) {
+  const bool timed = o.limit && o.limit->set();
+  for (uint32_t outer = 0; outer < o.outer_iterations && !r.timed_out; ++outer) {
     ++r.outer;
     double md = 0;
     size_t ni = 0;
@@ -210,6 +211,10 @@ Status untangle_mesh(Mesh& m, const Vec<uint8_t>& fixed, const UntangleOptions& 
     const double E_prev = E;
     uint32_t hk = 0, hn = 0;  // next slot, pairs stored
     for (uint32_t it = 0; it < o.lbfgs_iterations; ++it) {
+      if (timed && o.limit->reached() != TimeLimit::none) {
+        r.timed_out = true;
+        break;
+      }
       double gmax = 0;
       for (size_t i = 0; i < n; ++i) gmax = fmax(gmax, fabs(g[i]));
       if (!(gmax * mean_scale > o.gtol)) break;

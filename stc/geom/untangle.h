@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "stc/core/clock.h"
 #include "stc/core/status.h"
 #include "stc/core/vec.h"
 #include "stc/mesh/mesh.h"
@@ -36,6 +37,9 @@ struct UntangleOptions {
   // A minimisation stops when the gradient's largest entry is below gtol (in units of the
   // energy per hex edge length) or the energy no longer decreases by a relative 1e-12.
   double gtol = 1e-9;
+  // A host's time limits (null or unset: none): once one has passed the minimisations stop
+  // and the best placement so far is kept (UntangleReport::timed_out); the caller reports it.
+  const TimeLimit* limit = nullptr;
 };
 
 struct UntangleReport {
@@ -49,6 +53,7 @@ struct UntangleReport {
   uint32_t outer = 0;           // minimisations done
   size_t lbfgs_steps = 0;       // accepted L-BFGS steps, all minimisations
   size_t evaluations = 0;       // energy evaluations (each a pass over the corners)
+  bool timed_out = false;       // UntangleOptions::limit stopped it
 };
 
 // Moves the nodes with fixed[i] == 0 that are in some hex (fixed has one entry per node; any

@@ -1926,11 +1926,12 @@ bool Front::has_face_on_three_sides(Vec<unsigned __int128>& key, bool* answer) c
 
 // ---- canonical hash -----------------------------------------------------------------------
 
-uint64_t Front::canonical_hash(CanonScratch& cs) const {
+Status Front::canonical_hash(CanonScratch& cs, uint64_t* out) const {
   const uint32_t nq = static_cast<uint32_t>(quads_.size());
   const uint32_t nn = static_cast<uint32_t>(nodes_.size());
-  if (cs.qlabel.size() < nq && (!cs.qlabel.resize(nq, -1) || !cs.qrot.resize(nq, 0))) return 0;
-  if (cs.nlabel.size() < nn && !cs.nlabel.resize(nn, -1)) return 0;
+  if (cs.qlabel.size() < nq && !cs.qlabel.resize(nq, -1)) return Status::out_of_memory;
+  if (cs.qrot.size() < nq && !cs.qrot.resize(nq, 0)) return Status::out_of_memory;
+  if (cs.nlabel.size() < nn && !cs.nlabel.resize(nn, -1)) return Status::out_of_memory;
   // Starting darts: those of the smallest surface quad still on the front; else the darts out
   // of the smallest surface node on the front; else the darts out of the nodes with the
   // smallest (valence, degree) signature.
@@ -1952,11 +1953,12 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
     }
   }
   if (best_q != kNone) {
-    for (uint32_t i = 0; i < 4; ++i) (void)cs.starts.push_back(qd(best_q, i));
+    for (uint32_t i = 0; i < 4; ++i)
+      if (!cs.starts.push_back(qd(best_q, i))) return Status::out_of_memory;
   } else if (best_surface.valid()) {
     uint32_t dd = nodes_[best_surface].dart, g = 0;
     do {
-      (void)cs.starts.push_back(dd);
+      if (!cs.starts.push_back(dd)) return Status::out_of_memory;
       dd = rotate(dd);
     } while (dd != nodes_[best_surface].dart && ++g < kFanBound);
   } else {
@@ -1974,7 +1976,7 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
           best_sig = sig;
           cs.starts.clear();
         }
-        if (sig == best_sig) (void)cs.starts.push_back(qd(q, i));
+        if (sig == best_sig && !cs.starts.push_back(qd(q, i))) return Status::out_of_memory;
       }
     }
   }
@@ -1991,8 +1993,10 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
     cs.seen_hexes.clear();
     cs.qlabel[d0 >> 2] = 0;
     cs.qrot[d0 >> 2] = uint8_t(d0 & 3);
-    (void)cs.order.push_back(d0 >> 2);
-    for (size_t k = 0; k < cs.order.size(); ++k) {
+    // A failed push_back ends the walk, and the labels it set are cleared below as usual.
+    bool oom = !cs.order.push_back(d0 >> 2);
+    if (oom) cs.qlabel[d0 >> 2] = -1;
+    for (size_t k = 0; !oom && k < cs.order.size(); ++k) {
       const uint32_t q = cs.order[k], r = cs.qrot[q];
       const FrontQuad& f = quads_[FrontQuadId(q)];
       for (uint32_t m = 0; m < 4; ++m) {
@@ -2000,7 +2004,11 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
         if (cs.qlabel[tq] < 0) {
           cs.qlabel[tq] = int32_t(cs.order.size());
           cs.qrot[tq] = uint8_t(t & 3);
-          (void)cs.order.push_back(tq);
+          if (!cs.order.push_back(tq)) {
+            cs.qlabel[tq] = -1;
+            oom = true;
+            break;
+          }
         }
         mix(uint64_t(cs.qlabel[tq]) * 4 + ((t - cs.qrot[tq]) & 3));
         const NodeId v = f.n[(r + m) & 3];
@@ -2009,7 +2017,11 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
         } else {
           if (cs.nlabel[v.idx()] < 0) {
             cs.nlabel[v.idx()] = int32_t(cs.seen_nodes.size());
-            (void)cs.seen_nodes.push_back(v.idx());
+            if (!cs.seen_nodes.push_back(v.idx())) {
+              cs.nlabel[v.idx()] = -1;
+              oom = true;
+              break;
+            }
             uint32_t deg = 0;
             for (uint32_t e = nodes_[v].edges; e != kNone && deg < 1000; ++deg) {
               const FrontEdge& rr = edges_[FrontEdgeId(e)];
@@ -2025,6 +2037,7 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
           mix((4ull << 40) | uint64_t(er.hexes) << 8 | uint64_t(er.target) << 1 | (er.flags & 1));
         }
       }
+      if (oom) break;
       if (f.back.is_quad()) {
         mix((5ull << 40) | f.back.quad().idx());
       } else {
@@ -2034,16 +2047,21 @@ uint64_t Front::canonical_hash(CanonScratch& cs) const {
           if (cs.seen_hexes[l] == hx) label = l;
         if (label == kNone) {
           label = static_cast<uint32_t>(cs.seen_hexes.size());
-          (void)cs.seen_hexes.push_back(hx);
+          if (!cs.seen_hexes.push_back(hx)) {
+            oom = true;
+            break;
+          }
         }
         mix((6ull << 40) | label | (is_wedge_hex(hx) ? 1ull << 39 : 0));
       }
     }
     for (uint32_t q : cs.order) cs.qlabel[q] = -1;
     for (uint32_t v : cs.seen_nodes) cs.nlabel[v] = -1;
+    if (oom) return Status::out_of_memory;
     if (h < best) best = h;
   }
-  return best;
+  *out = best;
+  return Status::ok;
 }
 
 // ---- self-check -------------------------------------------------------------------------------

@@ -296,8 +296,10 @@ class Front {
   // A hash of the front state that does not depend on the ids of interior nodes, front quads
   // or hexes (only on the front's combinatorics, its edges' hex counts and targets, the surface
   // nodes and quads it still holds, and which whiskers start from one hex): equal states reached
-  // by different orders of operations hash alike. The minimum over canonical starting darts.
-  uint64_t canonical_hash(CanonScratch& cs) const;
+  // by different orders of operations hash alike. The minimum over canonical starting darts,
+  // in *out; out_of_memory (and *out unset) when the scratch cannot grow, since any stand-in
+  // value would make the search take states for seen or new ones that are not.
+  [[nodiscard]] Status canonical_hash(CanonScratch& cs, uint64_t* out) const;
   void debug_fold(Op op) const;
   // Whether a face (node set, merges resolved) is on three or more sides of this front's hexes,
   // by sorting the sides' keys (O(h log h)): for checking a search's closings and for

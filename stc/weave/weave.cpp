@@ -465,11 +465,17 @@ class FrontSearch {
     float best_cost = 0;
     uint32_t s;
     while (take(lim, later, *expanded, &s)) {
-      if (replay(s, cur_, d) != Status::ok) {
+      const Status rs = replay(s, cur_, d);
+      if (rs == Status::out_of_memory) return rs;  // not a state to skip: the search fails
+      if (rs != Status::ok) {
         d.clear();
         continue;
       }
-      if (root_done && !insert(cur_.canonical_hash(cs_))) continue;  // seen
+      if (root_done) {
+        bool fresh = false;
+        STC_TRY(visit(cur_, &fresh, d));
+        if (!fresh) continue;  // seen
+      }
       if (root_done && lim.prune_dead && dead_pair(cur_)) continue;
       root_done = true;
       ++*expanded;
@@ -545,7 +551,8 @@ class FrontSearch {
     if (!nodes_.push_back(SearchNode{kNone, Op{}, 0, float(root.num_front_quads())}) ||
         !heap_.push_back(0))
       return oom(d);
-    if (!insert(root_.canonical_hash(cs_))) return oom(d);
+    bool fresh = false;
+    STC_TRY(visit(root_, &fresh, d));
     const auto later = [this](uint32_t a, uint32_t b) {
       const SearchNode &x = nodes_[a], &y = nodes_[b];
       return x.key != y.key ? x.key > y.key : a > b;
@@ -563,7 +570,9 @@ class FrontSearch {
         if (cur_.num_front_quads() + fx.front_change - frozen_quads_ > lim.max_front) continue;
         STC_TRY(child_.copy_from(cur_, d));
         const size_t w0 = child_.wedges().size(), h0 = child_.stats().hexes;
-        if (child_.apply(op, nullptr, d) != Status::ok) {
+        const Status as = child_.apply(op, nullptr, d);
+        if (as == Status::out_of_memory) return as;
+        if (as != Status::ok) {
           d.clear();
           continue;
         }
@@ -586,7 +595,9 @@ class FrontSearch {
           if (stop) return Status::ok;
           continue;
         }
-        if (!insert(child_.canonical_hash(cs_))) continue;  // seen (or table full)
+        bool fresh_child = false;
+        STC_TRY(visit(child_, &fresh_child, d));
+        if (!fresh_child) continue;  // seen
         const uint32_t id = static_cast<uint32_t>(nodes_.size());
         const float key = cost + lim.front_weight * float(child_.num_front_quads());
         if (!nodes_.push_back(SearchNode{s, op, cost, key}) ||
@@ -636,22 +647,31 @@ class FrontSearch {
   }
 
   // Open addressing set of state hashes (0 is the empty slot); false when present or full.
-  bool insert(uint64_t h) {
+  // Adds the canonical hash of f to the states seen: *fresh is false when it was there.
+  // out_of_memory when the hash's scratch or the table cannot grow: taking the state for seen
+  // (or new) then would change the search's path, so the search fails instead.
+  Status visit(const Front& f, bool* fresh, Diag& d) {
+    uint64_t h = 0;
+    if (f.canonical_hash(cs_, &h) != Status::ok) return oom(d);
     if (h == 0) h = 1;
     if (2 * (used_ + 1) > table_.size()) {
-      Vec<uint64_t> old(alloc_);
-      old.swap(table_);
-      if (!table_.assign(old.size() * 2, 0)) return false;
-      used_ = 0;
-      for (uint64_t x : old)
-        if (x) (void)insert(x);
+      Vec<uint64_t> bigger(alloc_);
+      if (!bigger.assign(table_.size() * 2, 0)) return oom(d);
+      for (uint64_t x : table_)
+        if (x) (void)place(bigger, x);
+      table_.swap(bigger);
     }
-    const size_t mask = table_.size() - 1;
+    *fresh = place(table_, h);
+    used_ += *fresh;
+    return Status::ok;
+  }
+  // Puts h in the open-addressing table t (at most half full): false when it was there.
+  static bool place(Vec<uint64_t>& t, uint64_t h) {
+    const size_t mask = t.size() - 1;
     for (size_t i = size_t(h) & mask;; i = (i + 1) & mask) {
-      if (table_[i] == h) return false;
-      if (table_[i] == 0) {
-        table_[i] = h;
-        ++used_;
+      if (t[i] == h) return false;
+      if (t[i] == 0) {
+        t[i] = h;
         return true;
       }
     }
@@ -750,7 +770,7 @@ class Weaver {
 
   Status run();
   const FoldTrace& fold_trace() const { return fold_trace_; }
-  bool makes_fold(Op op);
+  Status makes_fold(Op op, bool* fold);
 
  private:
   Status weave_volume(uint32_t c);
@@ -932,30 +952,39 @@ Status Weaver::step(Op op) {
   return progress(false);
 }
 
-// avoid_folds: whether op makes a fold (weave.h says how each level tells). A copy that cannot
-// be made or an operation that fails there is no fold.
-bool Weaver::makes_fold(Op op) {
+// avoid_folds: whether op makes a fold (weave.h says how each level tells), in *fold. An
+// operation that fails there is no fold; running out of memory is out_of_memory (taking it for
+// no fold would change the weave's choices under a memory limit).
+Status Weaver::makes_fold(Op op, bool* fold_out) {
+  *fold_out = false;
   Diag d;
-  if (fold_front_.copy_from(front_, d) != Status::ok) return false;
+  const auto oom = [this] { return d_.fail(Status::out_of_memory, "out of memory checking a fold"); };
+  const auto failed = [&](Status st) { return st == Status::out_of_memory ? oom() : Status::ok; };
+  Status st = fold_front_.copy_from(front_, d);
+  if (st != Status::ok) return failed(st);
   bool fold = false;
   if (opt_.avoid_folds >= 2) {
     Stc& t = fold_raw_;
     if (fold_base_steps_ != steps_ + 1) {  // folds of the current state, once per step
-      if (fold_trace_step(fold_base_, front_, out_, op.kind, d) != Status::ok) return false;
+      st = fold_trace_step(fold_base_, front_, out_, op.kind, d);
+      if (st != Status::ok) return failed(st);
       fold_base_steps_ = steps_ + 1;
     }
     if (!t.hex_nodes.copy_from(out_.hex_nodes) || !t.hex_flags.copy_from(out_.hex_flags) ||
         !t.hex_block.copy_from(out_.hex_block) || !t.link.copy_from(out_.link) ||
         !t.quad_link.copy_from(out_.quad_link))
-      return false;
-    if (fold_front_.apply(op, &t, d) != Status::ok) return false;
+      return oom();
+    st = fold_front_.apply(op, &t, d);
+    if (st != Status::ok) return failed(st);
     fold_after_.last = 0;
     fold_after_.last_hexes = 0;
     fold_after_.log.clear();
-    if (fold_trace_step(fold_after_, fold_front_, t, op.kind, d) != Status::ok) return false;
+    st = fold_trace_step(fold_after_, fold_front_, t, op.kind, d);
+    if (st != Status::ok) return failed(st);
     fold = fold_after_.last > fold_base_.last;
   } else {
-    if (fold_front_.apply(op, nullptr, d) != Status::ok) return false;
+    st = fold_front_.apply(op, nullptr, d);
+    if (st != Status::ok) return failed(st);
     for (NodeId v : fold_front_.touched()) {
       const NodeId r = fold_front_.find(v);
       if (fold_front_.valence(r) == 2 && !(r.idx() < front_.num_nodes() && front_.valence(r) == 2)) {
@@ -966,7 +995,8 @@ bool Weaver::makes_fold(Op op) {
   }
   fold_front_.touched().clear();
   if (fold) ++rep_.fold_refusals;
-  return fold;
+  *fold_out = fold;
+  return Status::ok;
 }
 
 // Re-evaluates the nodes an operation touched and their front neighbours.
@@ -1793,7 +1823,9 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       // does not change meanwhile, so this ends).
       if (v < evald_.size() && evald_[v] == epoch_) {
         // queued in this epoch: evaluating again gives the same operation
-        if (opt_.avoid_folds && makes_fold(op)) continue;
+        bool fold = false;
+        if (opt_.avoid_folds) STC_TRY(makes_fold(op, &fold));
+        if (fold) continue;
         have = true;
         break;
       }
@@ -1801,7 +1833,9 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       if (v < evald_.size()) evald_[v] = epoch_;
       if (cnd.op.kind == OpKind::none) continue;
       if (cnd.op.kind == op.kind && cnd.op.dart == op.dart) {
-        if (opt_.avoid_folds && makes_fold(op)) continue;
+        bool fold = false;
+        if (opt_.avoid_folds) STC_TRY(makes_fold(op, &fold));
+        if (fold) continue;
         have = true;
         break;
       }

@@ -4,7 +4,6 @@
 #include "stc/wedge/cavity.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 
@@ -476,20 +475,18 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
   StcSnapshot before(s.alloc());
   STC_TRY(before.save(s, d));
   const uint32_t rings = std::min(o.max_rings + 1, CavityReport::kMaxTries);
-  const auto t0 = std::chrono::steady_clock::now();
-  const double cpu0 = o.total_cpu_seconds > 0 ? thread_cpu_seconds() : 0;
   for (uint32_t ring = 0; ring < rings; ++ring) {
     CavityOptions oi = o;
-    if (o.total_seconds > 0) {
-      const double left =
-          o.total_seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (left <= 0) break;
-      if (oi.max_seconds <= 0 || left < oi.max_seconds) oi.max_seconds = left;
-    }
-    if (o.total_cpu_seconds > 0) {
-      const double left = o.total_cpu_seconds - (thread_cpu_seconds() - cpu0);
-      if (left <= 0) break;
-      if (oi.max_cpu_seconds <= 0 || left < oi.max_cpu_seconds) oi.max_cpu_seconds = left;
+    if (o.total.set()) {
+      if (o.total.reached() != TimeLimit::none) break;
+      if (o.total.max_seconds() > 0) {
+        const double left = o.total.wall_left();
+        if (oi.max_seconds <= 0 || left < oi.max_seconds) oi.max_seconds = left;
+      }
+      if (o.total.max_cpu_seconds() > 0) {
+        const double left = o.total.cpu_left();
+        if (oi.max_cpu_seconds <= 0 || left < oi.max_cpu_seconds) oi.max_cpu_seconds = left;
+      }
     }
     CavityTry& t = r.tried[r.tries++];
     t.ring = ring;

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "stc/core/clock.h"
 #include "stc/core/status.h"
 #include "stc/dual/stc.h"
 
@@ -23,12 +24,13 @@ struct CavityOptions {
   // Bound on each weave's front operations (WeaveOptions::max_steps; 0: the weave's own): a
   // bound that counts work, for results that do not depend on the machine.
   uint64_t max_steps = 0;
-  // Wall-clock bound of all the tries together (0: none): a host's time limit. Each weave gets
-  // what is left (or max_seconds when smaller); when nothing is left the tries stop.
-  double total_seconds = 0;
-  // The same two bounds in the calling thread's CPU seconds (stc/core/clock.h; 0: none).
+  // The same bound of each weave in the calling thread's CPU seconds (stc/core/clock.h; 0: none).
   double max_cpu_seconds = 0;
-  double total_cpu_seconds = 0;
+  // A host's time limits over all the tries together, as absolute deadlines (unset: none): the
+  // caller's limit, started before the weave and the resolution that came first, so the tries
+  // get what is left of it, not the whole again. Each weave gets what is left (or its
+  // max_seconds / max_cpu_seconds when smaller); once one has passed the tries stop.
+  TimeLimit total;
   // When the plain weave's wedges do not resolve keeping the surface: weave again testing its
   // closings with surface-preserving resolution (WeaveOptions::resolve).
   bool trial_weave = true;

@@ -564,17 +564,23 @@ class KnotSearch {
     return Status::invalid_argument;
   }
 
-  // Whether this state (hash) was expanded with at least `left` steps to go in this bound.
-  bool seen(uint64_t h, uint32_t left) {
+  // Whether this state (hash) was expanded with at least `left` steps to go in this bound, in
+  // *was. A state that cannot be recorded is out_of_memory: expanding it again later would
+  // spend trials the search without a memory limit spends elsewhere.
+  Status seen(uint64_t h, uint32_t left, bool* was, Diag& d) {
+    *was = false;
     for (size_t i = 0; i < seen_.size(); i += 2)
       if (seen_[i] == h) {
-        if (seen_[i + 1] >= left) return true;
-        seen_[i + 1] = left;
-        return false;
+        if (seen_[i + 1] >= left) *was = true;
+        else seen_[i + 1] = left;
+        return Status::ok;
       }
-    // Not recorded (out of memory): the state is only expanded again.
-    if (seen_.push_back(h) && !seen_.push_back(left)) seen_.pop_back();
-    return false;
+    if (!seen_.push_back(h)) return d.fail(Status::out_of_memory, "out of memory in the knot search");
+    if (!seen_.push_back(left)) {
+      seen_.pop_back();
+      return d.fail(Status::out_of_memory, "out of memory in the knot search");
+    }
+    return Status::ok;
   }
 
   Status expand(uint32_t depth, uint32_t limit, bool* found, Diag& d) {
@@ -633,7 +639,9 @@ class KnotSearch {
       return Status::ok;
     }
     if (depth >= limit || trials_left_ == 0) return Status::ok;
-    if (seen(state_hash(s_), limit - depth)) return Status::ok;
+    bool was_seen = false;
+    STC_TRY(seen(state_hash(s_), limit - depth, &was_seen, d));
+    if (was_seen) return Status::ok;
     MoveList ml(s_.alloc());
     {
       // A state whose wedges cannot be listed is a dead end, not the answer.
@@ -809,8 +817,7 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
   char cavity_note[300] = "";
   if (o.reweave_cavity && r.wedges > 0) {  // the last resort (cavity.h); keeps the surface
     CavityOptions co;
-    co.total_seconds = o.cavity_seconds;
-    co.total_cpu_seconds = o.cavity_cpu_seconds;
+    co.total = o.cavity_limit;
     CavityReport cr;
     Diag cd;
     const Status cs = reweave_cavity(s, co, cr, cd);

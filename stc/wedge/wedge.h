@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "stc/core/clock.h"
 #include "stc/core/ids.h"
 #include "stc/core/status.h"
 #include "stc/core/vec.h"
@@ -499,8 +500,9 @@ struct ResolveOptions {
   // reweave_cavity (stc/wedge/cavity.h, default CavityOptions): the hexes around the wedges are
   // replaced by a wedge-free weave of the cavity they fill (the input surface is kept).
   bool reweave_cavity = false;
-  double cavity_seconds = 0;  // its CavityOptions::total_seconds (a host's time limit)
-  double cavity_cpu_seconds = 0;  // its CavityOptions::total_cpu_seconds (a host's CPU limit)
+  // Its CavityOptions::total: a host's time limits as absolute deadlines (unset: none), so the
+  // cavity gets what is left of them when the resolution before it is done.
+  TimeLimit cavity_limit;
 };
 
 // A surface quad of the input that the resolution removed or changed, or one it added.
