@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "stc/stc.h"
@@ -346,12 +347,12 @@ static void json_resolution_more(const stc_weave_report* wr) {
 /* With --json, a failure of stc_weave or after it (smoothing, the validator, writing, the final
  * check) still prints one JSON object, so that stdout is valid JSON whatever happens: the stage
  * that failed and the figures of what was done before (wr->stage says which stc_weave got to). */
-static void json_weave_failure(stc_context* ctx, const char* in, const char* stage, stc_status s,
+static void json_weave_failure(const char* msg, const char* in, const char* stage, stc_status s,
                                const stc_weave_report* wr) {
   printf("{\"surface\": ");
   json_string(in);
   printf(", \"status\": \"%s\", \"stage\": \"%s\", \"message\": ", stc_status_name(s), stage);
-  json_string(stc_errmsg(ctx));
+  json_string(msg);
   if (wr->stage == STC_STAGE_NOT_WOVEN) {
     /* hexes: those made when a limit or a cancel stopped the weave (else 0) */
     printf(", \"hexes\": %zu, \"searches\": %zu, \"closings_tested\": %zu, "
@@ -371,8 +372,69 @@ static void json_weave_failure(stc_context* ctx, const char* in, const char* sta
 
 static int weave_failed_after(stc_context* ctx, int json, const char* in, const char* stage,
                               stc_status s, const stc_weave_report* wr) {
-  if (json) json_weave_failure(ctx, in, stage, s, wr);
+  if (json) json_weave_failure(stc_errmsg(ctx), in, stage, s, wr);
   return report(ctx, s, "weave");
+}
+
+/* As weave_failed_after, with the command's own message instead of the library's. */
+static int weave_failed_msg(int json, const char* in, const char* stage, stc_status s,
+                            const char* msg, const stc_weave_report* wr) {
+  if (json) json_weave_failure(msg, in, stage, s, wr);
+  fprintf(stderr, "stc weave: %s: %s\n", stc_status_name(s), msg);
+  return exit_code(s);
+}
+
+/* --max-seconds and --max-cpu-seconds bound the whole of `stc weave` from the start of
+ * stc_weave: stc_weave gets them as given, stc_smooth what is left of them, and the steps that
+ * take no limit (the validator, writing, the final check) are followed by a look at the clocks.
+ * The CPU clock is the thread's, as stc_weave's (everything runs on this thread). */
+typedef struct weave_limit {
+  double max_wall, max_cpu; /* 0: none */
+  double wall_end, cpu_end;
+} weave_limit;
+
+static double clock_seconds(clockid_t id) {
+  struct timespec ts;
+  clock_gettime(id, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void limit_start(weave_limit* l, double max_wall, double max_cpu) {
+  l->max_wall = max_wall;
+  l->max_cpu = max_cpu;
+  l->wall_end = max_wall > 0 ? clock_seconds(CLOCK_MONOTONIC) + max_wall : 0;
+  l->cpu_end = max_cpu > 0 ? clock_seconds(CLOCK_THREAD_CPUTIME_ID) + max_cpu : 0;
+}
+
+/* What is left of a limit (0: not set; one passed leaves a tiny positive value, so that the
+ * limit handed on is still set and ends at once). */
+static double left_of(double max, double end, clockid_t id) {
+  if (!(max > 0)) return 0;
+  const double left = end - clock_seconds(id);
+  return left > 1e-9 ? left : 1e-9;
+}
+
+/* The limit that has passed, described into buf ("time limit of S s", "CPU time limit of S s",
+ * stc_weave's words), or NULL. */
+static const char* limit_passed(const weave_limit* l, char* buf, size_t n) {
+  if (l->max_wall > 0 && clock_seconds(CLOCK_MONOTONIC) > l->wall_end) {
+    snprintf(buf, n, "time limit of %g s", l->max_wall);
+    return buf;
+  }
+  if (l->max_cpu > 0 && clock_seconds(CLOCK_THREAD_CPUTIME_ID) > l->cpu_end) {
+    snprintf(buf, n, "CPU time limit of %g s", l->max_cpu);
+    return buf;
+  }
+  return NULL;
+}
+
+/* A limit passed before `stage` (or in it): the failure, nothing written; 0 when none passed. */
+static int weave_limit_check(const weave_limit* l, int json, const char* in, const char* stage,
+                             const char* when, const stc_weave_report* wr) {
+  char what[64], msg[256];
+  if (!limit_passed(l, what, sizeof what)) return 0;
+  snprintf(msg, sizeof msg, "%s reached %s: nothing was written", what, when);
+  return weave_failed_msg(json, in, stage, STC_ERROR_LIMIT_EXCEEDED, msg, wr);
 }
 
 static int cmd_weave(stc_context* ctx, int argc, char** argv) {
@@ -455,6 +517,8 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   stc_weave_report wr;
   memset(&wr, 0, sizeof wr);
   wr.struct_size = sizeof wr;
+  weave_limit lim;
+  limit_start(&lim, wo.max_seconds, wo.max_cpu_seconds);
   s = stc_weave(ctx, &wo, &wr);
   if (s != STC_OK) {
     /* No output file is written: the JSON gives how far the weave got. */
@@ -462,7 +526,7 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
       const char* stage = wr.stage == STC_STAGE_NOT_WOVEN ? "weave"
                           : wr.stage == STC_STAGE_WOVEN   ? "resolve"
                                                           : "pillow";
-      json_weave_failure(ctx, in, stage, s, &wr);
+      json_weave_failure(stc_errmsg(ctx), in, stage, s, &wr);
     }
     return report_file(ctx, s, "weave", in);
   }
@@ -470,12 +534,33 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   memset(&sr, 0, sizeof sr);
   sr.struct_size = sizeof sr;
   const int smooth = !has_flag(argc, argv, "--no-smooth");
+  int rc;
   if (smooth) {
-    s = stc_smooth(ctx, NULL, &sr);
+    if ((rc = weave_limit_check(&lim, json, in, "smooth", "before the smoothing", &wr))) return rc;
+    stc_smooth_options so;
+    memset(&so, 0, sizeof so);
+    so.struct_size = sizeof so;
+    so.laplacian_iterations = 20; /* stc_smooth's defaults (options NULL) */
+    so.max_iterations = 200;
+    so.max_seconds = left_of(lim.max_wall, lim.wall_end, CLOCK_MONOTONIC);
+    so.max_cpu_seconds = left_of(lim.max_cpu, lim.cpu_end, CLOCK_THREAD_CPUTIME_ID);
+    s = stc_smooth(ctx, &so, &sr);
+    if (s == STC_ERROR_LIMIT_EXCEEDED) {
+      /* Its message names what was left; the command's names the limit given. */
+      char what[64], msg[512];
+      const int cpu = strstr(stc_errmsg(ctx), "CPU") != NULL;
+      snprintf(what, sizeof what, cpu ? "CPU time limit of %g s" : "time limit of %g s",
+               cpu ? lim.max_cpu : lim.max_wall);
+      snprintf(msg, sizeof msg, "%s reached in the smoothing (%s): nothing was written", what,
+               stc_errmsg(ctx));
+      return weave_failed_msg(json, in, "smooth", s, msg, &wr);
+    }
     if (s != STC_OK) return weave_failed_after(ctx, json, in, "smooth", s, &wr);
   }
+  if ((rc = weave_limit_check(&lim, json, in, "validate", "before the validator", &wr))) return rc;
   s = stc_check(ctx);
   if (s != STC_OK) return weave_failed_after(ctx, json, in, "validate", s, &wr);
+  if ((rc = weave_limit_check(&lim, json, in, "write", "before writing", &wr))) return rc;
   stc_write_options o;
   memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
@@ -486,33 +571,63 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   o.summary_info = 1;
   o.weave_report = &wr; /* read during the call only */
   o.title = "stc weave";
-  s = stc_write_exodus(ctx, out, &o);
+  /* The mesh is written beside OUT under a temporary name, checked there, and renamed to OUT
+   * only when the check ran within the limits: a limit reached in the check leaves OUT (and
+   * --surface-out) as they were. Without --force an existing OUT fails here, untouched. */
+  if (!o.overwrite && access(out, F_OK) == 0) {
+    s = stc_write_exodus(ctx, out, &o); /* STC_ERROR_FILE_EXISTS, naming the file */
+    if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s, &wr);
+  }
+  char tmp_out[4200];
+  snprintf(tmp_out, sizeof tmp_out, "%s.%ld.tmp.exo", out, (long)getpid());
+  const int overwrite = o.overwrite;
+  o.overwrite = 1;
+  s = stc_write_exodus(ctx, tmp_out, &o);
+  o.overwrite = overwrite;
   if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s, &wr);
   /* The boundary the mesh must have: the input, or the surface as wedge resolution left it
-   * (written with --surface-out, else to a temporary file beside the output). */
+   * (written to a temporary file beside the output; --surface-out gets it at the end). */
   const char* check_surface = in;
   char tmp_surface[4200];
   tmp_surface[0] = 0;
-  if (surface_out) {
-    s = stc_write_boundary_obj(ctx, surface_out, o.overwrite);
-    if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s, &wr);
-  }
   if (wr.surface_changed) {
-    if (surface_out) {
-      check_surface = surface_out;
-    } else {
-      snprintf(tmp_surface, sizeof tmp_surface, "%s.surface.%ld.obj", out, (long)getpid());
-      s = stc_write_boundary_obj(ctx, tmp_surface, 1);
-      if (s != STC_OK) return weave_failed_after(ctx, json, in, "write surface", s, &wr);
-      check_surface = tmp_surface;
+    snprintf(tmp_surface, sizeof tmp_surface, "%s.surface.%ld.obj", out, (long)getpid());
+    s = stc_write_boundary_obj(ctx, tmp_surface, 1);
+    if (s != STC_OK) {
+      remove(tmp_out);
+      return weave_failed_after(ctx, json, in, "write surface", s, &wr);
     }
+    check_surface = tmp_surface;
   }
   stc_mesh_check mc;
   memset(&mc, 0, sizeof mc);
   mc.struct_size = sizeof mc;
-  s = stc_check_mesh_file(ctx, out, check_surface, &mc);
+  s = stc_check_mesh_file(ctx, tmp_out, check_surface, &mc);
   if (tmp_surface[0]) remove(tmp_surface);
-  if (s != STC_OK) return weave_failed_after(ctx, json, in, "check", s, &wr);
+  if (s != STC_OK) {
+    remove(tmp_out);
+    return weave_failed_after(ctx, json, in, "check", s, &wr);
+  }
+  {
+    char what[64];
+    if (limit_passed(&lim, what, sizeof what)) {
+      remove(tmp_out);
+      return weave_limit_check(&lim, json, in, "check", "in the final check", &wr);
+    }
+  }
+  if (surface_out) {
+    s = stc_write_boundary_obj(ctx, surface_out, overwrite);
+    if (s != STC_OK) {
+      remove(tmp_out);
+      return weave_failed_after(ctx, json, in, "write surface", s, &wr);
+    }
+  }
+  if (rename(tmp_out, out) != 0) {
+    char msg[4400];
+    snprintf(msg, sizeof msg, "%s: could not rename %s to it", out, tmp_out);
+    remove(tmp_out);
+    return weave_failed_msg(json, in, "write", STC_ERROR_IO, msg, &wr);
+  }
   if (json) {
     printf("{\"surface\": ");
     json_string(in);

@@ -795,11 +795,22 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   stc::geom::SmoothOptions so;
   so.laplacian_iterations = 20;
   if (options) {
-    if (options->struct_size < sizeof(stc_smooth_options))
+    // Callers built before the time limits end at max_seconds: they get none.
+    const size_t size = options->struct_size;
+    if (size < offsetof(stc_smooth_options, max_seconds))
       return fail(ctx, Status::invalid_argument, "stc_smooth_options.struct_size is too small");
     so.laplacian_iterations = options->laplacian_iterations;
     so.max_iterations = options->max_iterations;
     if (options->tolerance > 0) so.tolerance = options->tolerance;
+    if (size >= offsetof(stc_smooth_options, max_seconds) + sizeof options->max_seconds)
+      so.max_seconds = options->max_seconds;
+    if (size >= offsetof(stc_smooth_options, max_cpu_seconds) + sizeof options->max_cpu_seconds)
+      so.max_cpu_seconds = options->max_cpu_seconds;
+    if (!(so.max_seconds >= 0) || !(so.max_cpu_seconds >= 0))
+      return finish(ctx, ctx->diag.fail(Status::invalid_argument,
+                                        "stc_smooth_options: max_seconds %g and max_cpu_seconds "
+                                        "%g must be >= 0",
+                                        so.max_seconds, so.max_cpu_seconds));
   }
   if (report && report->struct_size < offsetof(stc_smooth_report, untangle_iterations))
     return fail(ctx, Status::invalid_argument, "stc_smooth_report.struct_size is too small");
@@ -1373,9 +1384,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
       // whole weaves of cavities.
       stc::ResolveOptions kept = ro;
       kept.reweave_cavity = o.reweave_cavity != 0;
-      if (bridge.limit.max_seconds() > 0) kept.cavity_seconds = std::max(1e-3, bridge.limit.wall_left());
-      if (bridge.limit.max_cpu_seconds() > 0)
-        kept.cavity_cpu_seconds = std::max(1e-3, bridge.limit.cpu_left());
+      kept.cavity_limit = bridge.limit;  // the deadlines of this call, not a fresh start
       st = stc::resolve_wedges(*woven, kept, rr, ctx->diag);
       if (st == Status::ok) wr.hexes = stc::count_live_hexes(*woven);
     }

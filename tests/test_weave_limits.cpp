@@ -1,4 +1,4 @@
-// stc_weave stopped by a limit or a cancel: the message's hex count is the report's (the hexes
+// stc_weave (and stc_smooth) stopped by a limit or a cancel: the message's hex count is the report's (the hexes
 // made until then), and the CPU-time limit (stc_weave_options.max_cpu_seconds) beside the
 // wall-clock one, each named by its message. No case asserts a timing: the limits are far below
 // any real run's need, or the progress callback passes them on purpose before the next check.
@@ -6,6 +6,7 @@
 
 #include <time.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -176,5 +177,93 @@ TEST_CASE("weave stops: a caller whose options end before max_cpu_seconds gets n
   CHECK(r.hexes == 64);
   CHECK(r.invalid_steps_undone == 0);
   CHECK(r.invalid_finishes == 0);
+  stc_context_destroy(ctx);
+}
+
+// stc_smooth's limits (stc_smooth_options.max_seconds, max_cpu_seconds): what `stc weave` gives
+// the smoothing after stc_weave, what is left of its own limits.
+namespace {
+
+std::vector<double> node_xyz(stc_context* ctx) {
+  size_t n = 0;
+  CHECK(stc_get_nodes(ctx, nullptr, 0, &n) == STC_ERROR_BUFFER_TOO_SMALL);
+  std::vector<double> xyz(3 * n);
+  CHECK(stc_get_nodes(ctx, xyz.data(), n, &n) == STC_OK);
+  return xyz;
+}
+
+stc_smooth_options smooth_options() {
+  stc_smooth_options o;
+  memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  o.laplacian_iterations = 20;  // the defaults of options NULL
+  o.max_iterations = 200;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("smooth limits: a CPU or wall-clock limit far below the need is LIMIT_EXCEEDED naming it, the mesh as before the call") {
+  // c3_F12_00002 woven without the boundary pillow: 2 hexes inverted before smoothing and after
+  // (the pillow's trials are what untangle it in `stc weave`), the minimum raised.
+  const std::string path = std::string(STC_SHARED_DIR) + "/surfaces/plantri/c3_F12_00002.obj";
+  stc_context* ctx = capi_test::load(path);
+  if (!ctx) return;
+  stc_weave_options wo = weave_options();
+  wo.boundary_pillow = STC_PILLOW_OFF;
+  wo.validate_each_step = 1;
+  REQUIRE_MESSAGE(stc_weave(ctx, &wo, nullptr) == STC_OK, std::string(stc_errmsg(ctx)));
+  REQUIRE(stc_check(ctx) == STC_OK);
+  const std::vector<double> woven = node_xyz(ctx);
+
+  stc_smooth_options so = smooth_options();
+  so.max_cpu_seconds = 1e-9;
+  stc_smooth_report r;
+  memset(&r, 0xab, sizeof r);
+  r.struct_size = sizeof r;
+  CHECK(stc_smooth(ctx, &so, &r) == STC_ERROR_LIMIT_EXCEEDED);
+  CHECK(std::string(stc_errmsg(ctx)) == "smoothing stopped at its CPU time limit of 1e-09 s");
+  CHECK(node_xyz(ctx) == woven);  // nothing of the partial smoothing is kept
+  CHECK(r.inverted_before == size_t(0xabababababababab));  // the report untouched
+  CHECK(stc_check(ctx) == STC_OK);
+
+  so.max_cpu_seconds = 0;
+  so.max_seconds = 1e-9;
+  CHECK(stc_smooth(ctx, &so, nullptr) == STC_ERROR_LIMIT_EXCEEDED);
+  CHECK(std::string(stc_errmsg(ctx)) == "smoothing stopped at its time limit of 1e-09 s");
+  CHECK(node_xyz(ctx) == woven);
+
+  so.max_seconds = -1;
+  CHECK(stc_smooth(ctx, &so, nullptr) == STC_ERROR_INVALID_ARGUMENT);
+  CHECK(std::string(stc_errmsg(ctx)).find("max_seconds -1") != std::string::npos);
+  so.max_seconds = 0;
+  so.max_cpu_seconds = std::nan("");
+  CHECK(stc_smooth(ctx, &so, nullptr) == STC_ERROR_INVALID_ARGUMENT);
+
+  // Limits far beyond the need: the same result as without them, and as a caller whose
+  // options end before the limits (struct_size of the older struct) gets.
+  stc_context* b = capi_test::load(path);
+  REQUIRE(stc_weave(b, &wo, nullptr) == STC_OK);
+  so.max_seconds = 1000;
+  so.max_cpu_seconds = 1000;
+  memset(&r, 0, sizeof r);
+  r.struct_size = sizeof r;
+  REQUIRE_MESSAGE(stc_smooth(ctx, &so, &r) == STC_OK, std::string(stc_errmsg(ctx)));
+  CHECK(r.inverted_before == 2);
+  CHECK(r.inverted_after == 2);
+  CHECK(r.min_scaled_jacobian_after > r.min_scaled_jacobian_before);
+  MESSAGE("min scaled Jacobian " << r.min_scaled_jacobian_before << " -> " << r.min_scaled_jacobian_after);
+  CHECK(node_xyz(ctx) != woven);
+  stc_smooth_options old;
+  memset(&old, 0xff, sizeof old);  // the limits would be NaN, refused if they were read
+  old.struct_size = offsetof(stc_smooth_options, max_seconds);
+  old.laplacian_iterations = 20;
+  old.max_iterations = 200;
+  old.tolerance = 0;
+  REQUIRE_MESSAGE(stc_smooth(b, &old, nullptr) == STC_OK, std::string(stc_errmsg(b)));
+  CHECK(node_xyz(b) == node_xyz(ctx));
+  old.struct_size = offsetof(stc_smooth_options, max_seconds) - 1;
+  CHECK(stc_smooth(b, &old, nullptr) == STC_ERROR_INVALID_ARGUMENT);
+  stc_context_destroy(b);
   stc_context_destroy(ctx);
 }

@@ -94,6 +94,49 @@ TEST_CASE("reweave_cavity: two wedges of a collapsed interior face in the 4x4x4 
   CHECK(sr.extra_boundary_quads == 0);
 }
 
+TEST_CASE("reweave_cavity: CavityOptions::total is a deadline: one passed before the call stops it with no try, s unchanged") {
+  // The 4x4x4 box's cavity re-weaves in one try of a few milliseconds; a limit of 50 ms started
+  // earlier and passed (waited for, whatever the load) leaves nothing to the tries, where a
+  // relative limit of the same 50 ms, started by the call, would have been enough.
+  for (int cpu = 0; cpu < 2; ++cpu) {
+    CAPTURE(cpu);
+    Stc s;
+    build_box(s);
+    Diag d;
+    WedgeOptions o;
+    StepValidator v;
+    o.on_step = &StepValidator::on_step;
+    o.user = &v;
+    WedgeStep st;
+    REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 1)), 5), 0, o, st, d));
+    REQUIRE(v.errors.empty());
+    StcSnapshot before;
+    REQUIRE_OK(before.save(s, d));
+    const uint32_t hexes = count_live_hexes(s);
+    CavityOptions co;
+    co.total = cpu ? TimeLimit(0, 0.05) : TimeLimit(0.05, 0);
+    volatile double x = 0;
+    while (co.total.reached() == TimeLimit::none) x = x + 1;
+    CavityReport r;
+    CHECK(reweave_cavity(s, co, r, d) == Status::limit_exceeded);
+    CHECK(std::string(d.message()) == std::string(cpu ? "CPU time limit of 0.05 s" : "time limit of 0.05 s") +
+                                          " reached after 0 tries of re-weaving a cavity");
+    CHECK(r.tries == 0);
+    CHECK(r.wedges == 2);
+    CHECK(count_wedge_hexes(s) == 2);
+    CHECK(count_live_hexes(s) == hexes);
+    check_surface_kept(s, before);
+    REQUIRE_OK(check_wedge_state(s, d));
+    // A deadline far away: the one try, as without limits.
+    co.total = TimeLimit(1000, 1000);
+    REQUIRE_OK(reweave_cavity(s, co, r, d));
+    CHECK(r.tries == 1);
+    CHECK(r.hexes_added == 14);
+    CHECK(count_wedge_hexes(s) == 0);
+    CHECK(count_live_hexes(s) == 64);
+  }
+}
+
 // Release only: each case weaves a gmsh surface (the ASan Debug suite is about 50x slower).
 #ifdef NDEBUG
 TEST_CASE("reweave_cavity: cube_coarse's knot re-woven in a cavity forms a knot again") {

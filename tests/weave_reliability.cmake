@@ -27,6 +27,13 @@ if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/.
   add_test(NAME cli_weave_cpu_limit
     COMMAND sh -c "mkdir -p cli-weave && rm -f cli-weave/cpu.exo && if \"$1\" weave \"$2\" -o cli-weave/cpu.exo --max-cpu-seconds 0.001 --max-seconds 1000 --json > cli-weave/cpu.json 2> cli-weave/cpu.err; then exit 1; fi; test ! -e cli-weave/cpu.exo && grep -q 'CPU time limit of 0.001 s reached after' cli-weave/cpu.err && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"status\"]==\"STC_ERROR_LIMIT_EXCEEDED\" and d[\"stage\"]==\"weave\" and d[\"message\"].startswith(\"CPU time limit of 0.001 s reached after %d hexes\" % d[\"hexes\"]), d' cli-weave/cpu.json && if \"$1\" weave \"$2\" -o cli-weave/cpu.exo --max-cpu-seconds -1 2> cli-weave/cpu.err; then exit 1; fi; grep -q 'max-cpu-seconds needs a number' cli-weave/cpu.err"
             cli_weave_cpu_limit $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/gmsh/sphere_fine.obj)
+  # Limits far beyond the need bound the smoothing, the validator, the writing and the final
+  # check too (the mesh is written under a temporary name, checked, then renamed): the same
+  # file byte for byte and the same JSON but for timings as without limits, --surface-out
+  # written, no temporary file left beside the output.
+  add_test(NAME cli_weave_limits_far
+    COMMAND sh -c "rm -rf cli-lim && mkdir -p cli-lim && \"$1\" weave \"$2\" -o cli-lim/a.exo --json --surface-out cli-lim/a.obj > cli-lim/a.json && \"$1\" weave \"$2\" -o cli-lim/b.exo --json --surface-out cli-lim/b.obj --max-seconds 1000 --max-cpu-seconds 1000 > cli-lim/b.json && cmp cli-lim/a.exo cli-lim/b.exo && cmp cli-lim/a.obj cli-lim/b.obj && test \"$(ls cli-lim | tr '\\n' ' ')\" = 'a.exo a.json a.obj b.exo b.json b.obj ' && /usr/bin/python3 -c 'import json,sys\ndef strip(d):\n  return {k: strip(v) for k, v in d.items() if not k.endswith(\"seconds\") and k not in (\"output\", \"surface_out\")} if isinstance(d, dict) else d\na, b = (strip(json.load(open(f))) for f in sys.argv[1:3])\nassert a == b and a[\"status\"] == \"STC_OK\" and a[\"mesh_valid\"], (a, b)' cli-lim/a.json cli-lim/b.json"
+            cli_weave_limits_far $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
   # The validator's refusals in the JSON's resolution object: c3_F14_00008's one-at-a-time
   # resolution ends in a state the strict check refuses (one invalid finish); a knot search
   # path is kept.

@@ -478,7 +478,12 @@ Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d) 
   for (uint32_t ring = 0; ring < rings; ++ring) {
     CavityOptions oi = o;
     if (o.total.set()) {
-      if (o.total.reached() != TimeLimit::none) break;
+      const TimeLimit::Hit h = o.total.reached();
+      if (h != TimeLimit::none) {
+        char what[64];
+        return d.fail(Status::limit_exceeded, "%s reached after %u tries of re-weaving a cavity",
+                      o.total.describe(h, what, sizeof what), r.tries);
+      }
       if (o.total.max_seconds() > 0) {
         const double left = o.total.wall_left();
         if (oi.max_seconds <= 0 || left < oi.max_seconds) oi.max_seconds = left;

@@ -29,7 +29,8 @@ struct CavityOptions {
   // A host's time limits over all the tries together, as absolute deadlines (unset: none): the
   // caller's limit, started before the weave and the resolution that came first, so the tries
   // get what is left of it, not the whole again. Each weave gets what is left (or its
-  // max_seconds / max_cpu_seconds when smaller); once one has passed the tries stop.
+  // max_seconds / max_cpu_seconds when smaller); once one has passed before a try the call
+  // fails limit_exceeded, naming it, with s as it was.
   TimeLimit total;
   // When the plain weave's wedges do not resolve keeping the surface: weave again testing its
   // closings with surface-preserving resolution (WeaveOptions::resolve).
@@ -78,7 +79,8 @@ struct CavityReport {
 // it fails) by a wedge-free weave of the cavity they fill, whose boundary (outside hexes' faces
 // and input surface quads) is kept exactly. On success s is compacted (ids renumbered, input
 // surface quads and their nodes as they were), check_stc(kCheckStrict) passes and its hexes are
-// a valid hex mesh. Otherwise (unsupported, naming each try's reason) s is exactly as it was.
+// a valid hex mesh. Otherwise (unsupported, naming each try's reason; limit_exceeded, naming
+// CavityOptions::total's limit) s is exactly as it was.
 Status reweave_cavity(Stc& s, const CavityOptions& o, CavityReport& r, Diag& d);
 
 }  // namespace stc

@@ -821,7 +821,8 @@ Status resolve_wedges(Stc& s, const ResolveOptions& o, ResolutionReport& r, Diag
     CavityReport cr;
     Diag cd;
     const Status cs = reweave_cavity(s, co, cr, cd);
-    if (cs == Status::out_of_memory) return d.fail(cs, "%s", cd.message());
+    // A host's limit reached in the tries ends the resolution as it ends the weave.
+    if (cs == Status::out_of_memory || cs == Status::limit_exceeded) return d.fail(cs, "%s", cd.message());
     if (cs == Status::ok) {
       r.cavity_removed = cr.hexes_removed;
       r.cavity_added = cr.hexes_added;

@@ -85,6 +85,12 @@ typedef struct stc_smooth_options {
   uint32_t max_iterations;       /* untangling + mean-ratio optimiser sweeps */
   double tolerance;              /* stop when no node moves more than this x its edge length;
                                     0 means 1e-3 */
+  /* Added after 0.2; read only when struct_size covers them. A caller built against the
+   * shorter struct (struct_size == offsetof(stc_smooth_options, max_seconds)) gets no limit. */
+  double max_seconds;            /* wall-clock bound of the call (CLOCK_MONOTONIC); 0: none */
+  double max_cpu_seconds;        /* bound on the calling thread's CPU time (the call runs on
+                                    it only); 0: none. Both may be set: the first reached stops
+                                    every phase (Laplacian, optimiser, untangling, max-min) */
 } stc_smooth_options;
 
 typedef struct stc_smooth_report {
@@ -121,6 +127,11 @@ typedef struct stc_smooth_report {
  * boundary nodes that are not input nodes (their coordinates are no input node's) slide on the
  * input surface instead of staying put; input nodes stay exactly at their input coordinates.
  * Inverted hexes that remain are reported in report->inverted_after, not as an error.
+ * When options->max_seconds or max_cpu_seconds is reached the call fails with
+ * STC_ERROR_LIMIT_EXCEEDED, its message naming the limit ("smoothing stopped at its time limit
+ * of S s" or "... CPU time limit of S s"); the current mesh, its STC and the report are then
+ * as they were before the call (nothing of the partial smoothing is kept). A negative or NaN
+ * limit is STC_ERROR_INVALID_ARGUMENT.
  * options and report may be NULL. */
 stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_smooth_report* report);
 
