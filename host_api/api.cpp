@@ -795,17 +795,22 @@ stc_status stc_smooth(stc_context* ctx, const stc_smooth_options* options, stc_s
   stc::geom::SmoothOptions so;
   so.laplacian_iterations = 20;
   if (options) {
-    // Callers built before the time limits end at max_seconds: they get none.
+    // Callers built before the time limits end at max_seconds: they get none. Any other size
+    // short of the whole struct is no struct this header ever had.
     const size_t size = options->struct_size;
-    if (size < offsetof(stc_smooth_options, max_seconds))
-      return fail(ctx, Status::invalid_argument, "stc_smooth_options.struct_size is too small");
+    const size_t before_limits = offsetof(stc_smooth_options, max_seconds);
+    if (size != before_limits && size < sizeof(stc_smooth_options))
+      return finish(ctx, ctx->diag.fail(Status::invalid_argument,
+                                        "stc_smooth_options.struct_size %zu is neither %zu (before "
+                                        "the time limits) nor at least %zu",
+                                        size, before_limits, sizeof(stc_smooth_options)));
     so.laplacian_iterations = options->laplacian_iterations;
     so.max_iterations = options->max_iterations;
     if (options->tolerance > 0) so.tolerance = options->tolerance;
-    if (size >= offsetof(stc_smooth_options, max_seconds) + sizeof options->max_seconds)
+    if (size >= sizeof(stc_smooth_options)) {
       so.max_seconds = options->max_seconds;
-    if (size >= offsetof(stc_smooth_options, max_cpu_seconds) + sizeof options->max_cpu_seconds)
       so.max_cpu_seconds = options->max_cpu_seconds;
+    }
     if (!(so.max_seconds >= 0) || !(so.max_cpu_seconds >= 0))
       return finish(ctx, ctx->diag.fail(Status::invalid_argument,
                                         "stc_smooth_options: max_seconds %g and max_cpu_seconds "

@@ -262,8 +262,14 @@ TEST_CASE("smooth limits: a CPU or wall-clock limit far below the need is LIMIT_
   old.tolerance = 0;
   REQUIRE_MESSAGE(stc_smooth(b, &old, nullptr) == STC_OK, std::string(stc_errmsg(b)));
   CHECK(node_xyz(b) == node_xyz(ctx));
-  old.struct_size = offsetof(stc_smooth_options, max_seconds) - 1;
-  CHECK(stc_smooth(b, &old, nullptr) == STC_ERROR_INVALID_ARGUMENT);
+  // Sizes of no struct the header had: refused, naming the size.
+  for (size_t size : {offsetof(stc_smooth_options, max_seconds) - 1,
+                      offsetof(stc_smooth_options, max_cpu_seconds), sizeof(stc_smooth_options) - 1}) {
+    CAPTURE(size);
+    old.struct_size = size;
+    CHECK(stc_smooth(b, &old, nullptr) == STC_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(stc_errmsg(b)).find("struct_size " + std::to_string(size)) != std::string::npos);
+  }
   stc_context_destroy(b);
   stc_context_destroy(ctx);
 }

@@ -86,7 +86,8 @@ typedef struct stc_smooth_options {
   double tolerance;              /* stop when no node moves more than this x its edge length;
                                     0 means 1e-3 */
   /* Added after 0.2; read only when struct_size covers them. A caller built against the
-   * shorter struct (struct_size == offsetof(stc_smooth_options, max_seconds)) gets no limit. */
+   * shorter struct (struct_size == offsetof(stc_smooth_options, max_seconds)) gets no limit;
+   * any other struct_size below sizeof(stc_smooth_options) is STC_ERROR_INVALID_ARGUMENT. */
   double max_seconds;            /* wall-clock bound of the call (CLOCK_MONOTONIC); 0: none */
   double max_cpu_seconds;        /* bound on the calling thread's CPU time (the call runs on
                                     it only); 0: none. Both may be set: the first reached stops
