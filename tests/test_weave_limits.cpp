@@ -204,17 +204,32 @@ stc_smooth_options smooth_options() {
 }  // namespace
 
 TEST_CASE("smooth limits: a CPU or wall-clock limit far below the need is LIMIT_EXCEEDED naming it, the mesh as before the call") {
-  // c3_F12_00002 woven without the boundary pillow: 2 hexes inverted before smoothing and after
-  // (the pillow's trials are what untangle it in `stc weave`), the minimum raised.
-  const std::string path = std::string(STC_SHARED_DIR) + "/surfaces/plantri/c3_F12_00002.obj";
-  stc_context* ctx = capi_test::load(path);
-  if (!ctx) return;
-  stc_weave_options wo = weave_options();
-  wo.boundary_pillow = STC_PILLOW_OFF;
-  wo.validate_each_step = 1;
-  REQUIRE_MESSAGE(stc_weave(ctx, &wo, nullptr) == STC_OK, std::string(stc_errmsg(ctx)));
-  REQUIRE(stc_check(ctx) == STC_OK);
+  // The 3 x 3 x 3 grid of unit hexes with its interior node (1, 1, 1) moved by (0.3, 0.2, 0.1):
+  // the smoothing moves its 8 interior nodes, none of them inverted.
+  std::vector<double> grid;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) grid.insert(grid.end(), {double(i), double(j), double(k)});
+  const auto id = [](int i, int j, int k) { return uint32_t(i + 4 * j + 16 * k); };
+  grid[3 * id(1, 1, 1)] += 0.3;
+  grid[3 * id(1, 1, 1) + 1] += 0.2;
+  grid[3 * id(1, 1, 1) + 2] += 0.1;
+  std::vector<uint32_t> hexes;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+        hexes.insert(hexes.end(), {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+                                   id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
+                                   id(i, j + 1, k + 1)});
+  const auto load_grid = [&](stc_context** c) {
+    REQUIRE(stc_context_create(nullptr, c) == STC_OK);
+    REQUIRE(stc_load_hex_mesh(*c, 64, grid.data(), 27, hexes.data()) == STC_OK);
+    REQUIRE(stc_check(*c) == STC_OK);
+  };
+  stc_context* ctx = nullptr;
+  load_grid(&ctx);
   const std::vector<double> woven = node_xyz(ctx);
+  CHECK(woven == grid);
 
   stc_smooth_options so = smooth_options();
   so.max_cpu_seconds = 1e-9;
@@ -242,18 +257,20 @@ TEST_CASE("smooth limits: a CPU or wall-clock limit far below the need is LIMIT_
 
   // Limits far beyond the need: the same result as without them, and as a caller whose
   // options end before the limits (struct_size of the older struct) gets.
-  stc_context* b = capi_test::load(path);
-  REQUIRE(stc_weave(b, &wo, nullptr) == STC_OK);
+  stc_context* b = nullptr;
+  load_grid(&b);
   so.max_seconds = 1000;
   so.max_cpu_seconds = 1000;
   memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
   REQUIRE_MESSAGE(stc_smooth(ctx, &so, &r) == STC_OK, std::string(stc_errmsg(ctx)));
-  CHECK(r.inverted_before == 2);
-  CHECK(r.inverted_after == 2);
+  CHECK(r.free_nodes == 8);
+  CHECK(r.inverted_before == 0);
+  CHECK(r.inverted_after == 0);
   CHECK(r.min_scaled_jacobian_after > r.min_scaled_jacobian_before);
   MESSAGE("min scaled Jacobian " << r.min_scaled_jacobian_before << " -> " << r.min_scaled_jacobian_after);
   CHECK(node_xyz(ctx) != woven);
+  CHECK(stc_check(ctx) == STC_OK);
   stc_smooth_options old;
   memset(&old, 0xff, sizeof old);  // the limits would be NaN, refused if they were read
   old.struct_size = offsetof(stc_smooth_options, max_seconds);
