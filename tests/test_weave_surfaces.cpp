@@ -168,6 +168,8 @@ TEST_CASE("every gmsh surface weaves into a validated STC" * doctest::may_fail()
 // Operations of the whole bentrod_fine weave (its three ways and the fill way) when the fill way
 // reaches its fill (WeaveReport::fill_step, measured).
 constexpr uint64_t kBentrodFineFillStep = 109025;
+// The same with WeaveOptions::inside_checks instead of flat_checks (measured).
+constexpr uint64_t kBentrodFineInsideFillStep = 105473;
 
 static bool read_gmsh(const char* name, stc::Mesh& m) {
   const std::string path = STC_SHARED_DIR "/surfaces/gmsh/" + std::string(name) + ".obj";
@@ -240,6 +242,30 @@ TEST_CASE_FIXTURE(GmshWeave, "bentrod_fine: the fill way reaches its fill below 
   CHECK(st == stc::Status::weave_failed);  // the step bound, not the time guard
   CHECK(msg.find("step bound") != std::string::npos);
   CHECK(s.hex_nodes.size() == 0);  // a failed weave leaves `out` empty
+}
+
+// With WeaveOptions::inside_checks the fill way prices placements whose new corners lie
+// outside the input surface from its first placement: its front shrinks instead of leaving the
+// volume (the three ways': 2216 interior front corners outside the surface at 8893 hexes of
+// way 0), and it reaches the fill with a front below kFillMaxFront and no front node outside.
+// It still does not close (its searches stop near 550 quads, WeaveOptions::inside_checks);
+// here, as above, without searches and bounded just past the fill.
+TEST_CASE_FIXTURE(GmshWeave, "bentrod_fine: with inside checks the fill way's front stays inside the surface and shrinks below the front bound") {
+  stc::WeaveOptions opt;
+  opt.max_seconds = 600;
+  opt.search_states = 0;
+  opt.max_steps = kBentrodFineInsideFillStep + 64;
+  opt.inside_checks = true;
+  if (!run("bentrod_fine", opt)) return;
+  MESSAGE("fill: " << rep.fill_hexes << " hexes, " << rep.fill_outside << " front nodes outside");
+  CHECK(rep.fill_step == kBentrodFineInsideFillStep);
+  CHECK(rep.fill_front == 1022);
+  CHECK(rep.fill_front <= 1024);  // kFillMaxFront
+  CHECK(rep.fill_hexes == 3810);
+  CHECK(rep.fill_outside == 0);
+  CHECK(st == stc::Status::weave_failed);  // the step bound, not the time guard
+  CHECK(msg.find("step bound") != std::string::npos);
+  CHECK(s.hex_nodes.size() == 0);
 }
 
 // Without the flat checks (the default) the fill way's front stays above kFillMaxFront, so the

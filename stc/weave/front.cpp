@@ -101,6 +101,7 @@ Status Front::copy_from(const Front& o, Diag& d) {
   min_interior_degree_ = o.min_interior_degree_;
   interior_slack_ = o.interior_slack_;
   geometry_checks_ = o.geometry_checks_;
+  inside_ = o.inside_;
   return Status::ok;
 }
 
@@ -157,6 +158,7 @@ Status Front::init(const Mesh& m, const uint32_t* adj, const uint32_t* quads, si
   hex_ref_next_.clear();
   stats_ = FrontStats{};
   geometry_checks_ = false;
+  inside_ = nullptr;
   const size_t had = nodes_.size() < xyz_.size() ? nodes_.size() : xyz_.size();
   if (!nodes_.resize(first_new_node) || !xyz_.resize(first_new_node) || !quads_.resize(nq))
     return oom();
@@ -707,7 +709,12 @@ OpEffect Front::plan_hex(Op op, HexPlan& hp, int mode) const {
     l *= 0.25;
     for (int k = 0; k < 4; ++k) hp.pos[4 + k] = sub(P(k), mul(n, l));
   }
-  if (geometry_checks_) fx.flat = signed_volume(hp.pos) <= 0;
+  if (geometry_checks_) {
+    fx.flat = signed_volume(hp.pos) <= 0;
+    if (inside_)
+      for (int c = 0; c < 8 && !fx.outside; ++c)
+        if (hp.fresh[c] && !inside_->inside(hp.pos[c])) fx.outside = 1;
+  }
   return fx;
 }
 

@@ -7,6 +7,7 @@
 #include "stc/core/status.h"
 #include "stc/core/vec.h"
 #include "stc/dual/stc.h"
+#include "stc/geom/inside.h"
 #include "stc/mesh/mesh.h"
 
 namespace stc {
@@ -115,6 +116,8 @@ struct OpEffect {
   double geometry = 0;         // for glues: largest distance of merged nodes / edge length
   uint8_t flat = 0;            // with geometry checks on: the hex placed would have no positive
                                // volume at the front's positions (Front::set_geometry_checks)
+  uint8_t outside = 0;         // with geometry checks and an inside test: a new corner of the
+                               // hex placed would lie outside the volume (Front::set_inside)
 };
 
 // A recorded wedge (paper Section 4), for the resolution pass: the whisker z was glued to
@@ -287,6 +290,10 @@ class Front {
   // the positions then say something). Off after init.
   void set_geometry_checks(bool on) { geometry_checks_ = on; }
   bool geometry_checks() const { return geometry_checks_; }
+  // With geometry checks on, placements whose new corners lie outside `t` (the volume's input
+  // surface) are marked OpEffect::outside. Null: not measured. The pointee outlives the front's
+  // use of it (copies share it).
+  void set_inside(const geom::InsideTest* t) { inside_ = t; }
 
   // Hexes an interior front edge may get past its target before a placement counts as an
   // overshoot (within the slack it counts as irregular: the edge will end with degree 5).
@@ -456,6 +463,7 @@ class Front {
   int min_interior_degree_ = 3;
   int interior_slack_ = 0;
   bool geometry_checks_ = false;
+  const geom::InsideTest* inside_ = nullptr;
 };
 
 }  // namespace stc

@@ -80,6 +80,10 @@ int base_rank(OpKind k) {
 // Price of a placement flat or inverted at the front's positions (OpEffect::flat, measured by
 // the fill way once it placed one): such a placement is never ideal.
 constexpr int kFlatPrice = 8;
+// The same for a placement whose new corners lie outside the volume's input surface
+// (OpEffect::outside, WeaveOptions::inside_checks). 40 instead gave no smaller front on
+// bentrod_fine (the greedy past the fill, no search: 924-1064 quads against 850-1026).
+constexpr int kOutsidePrice = 8;
 
 // Lower is better. An operation is ideal when every edge it finishes gets its target degree,
 // no edge is pushed past its target, and a join's merged nodes lie close together.
@@ -89,7 +93,7 @@ int score_of(OpKind k, const OpEffect& fx, int w_irr) {
   int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + 2 * fx.overshoot;
   if (k == OpKind::glue && fx.merges > 0 && fx.geometry > 1.5)
     s += 2 + static_cast<int>(fx.geometry > 8 ? 8 : fx.geometry);
-  s += kFlatPrice * fx.flat;
+  s += kFlatPrice * fx.flat + kOutsidePrice * fx.outside;
   return s < kBuckets - 1 ? s : kBuckets - 1;
 }
 
@@ -741,7 +745,7 @@ class Weaver {
  public:
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
-        front_(alloc_), queue_(alloc_), scratch_(alloc_),
+        front_(alloc_), inside_test_(alloc_), queue_(alloc_), scratch_(alloc_),
         search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
         rated_(alloc_), first_plan_(alloc_), comp_label_(alloc_), comp_queue_(alloc_),
@@ -762,6 +766,8 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
+  // The front's nodes (each once; input nodes not counted) outside inside_test_'s surface.
+  size_t front_corners_outside() const;
   double hex_signed_volume(uint32_t h) const;
   double hex_volume() const;
   Status search_close(bool wedges, bool* found, bool lazy = false);
@@ -816,6 +822,7 @@ class Weaver {
   Alloc& alloc_;
   SurfaceInfo info_;
   Front front_;
+  geom::InsideTest inside_test_;  // the volume's surface, for the fill way's geometry checks
   BucketQueue queue_;
   // Nodes of the surface and of the volumes kept so far (the next volume's first new node):
   // front_ keeps their merges and positions from one volume to the next (Front::init).
@@ -1067,7 +1074,7 @@ void Weaver::trace_front() const {
 void Weaver::trace_geometry(uint32_t c) const {
   const SurfaceComponent& comp = info_.comps[c];
   double vol = 0;
-  size_t flat = 0, outside = 0, corners = 0;
+  size_t flat = 0, outside = 0, corners = 0, outside_s = 0;
   for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
     const double v = hex_signed_volume(h);
     vol += v;
@@ -1079,10 +1086,26 @@ void Weaver::trace_geometry(uint32_t c) const {
       const Vec3 a = front_.xyz(front_.quad(q).n[i]);
       outside += a.x < comp.lo.x || a.y < comp.lo.y || a.z < comp.lo.z || a.x > comp.hi.x ||
                  a.y > comp.hi.y || a.z > comp.hi.z;
+      if (!inside_test_.empty() && front_.quad(q).n[i].idx() >= m_.xyz.size())
+        outside_s += !inside_test_.inside(a);
     }
   }
-  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu of %zu; placed flat %u, relax moves %u\n",
-          vol, comp.volume, flat, outside, corners, front_.stats().flat_hexes, front_.stats().relaxed);
+  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu (surface %zu) of %zu; placed flat %u, relax moves %u\n",
+          vol, comp.volume, flat, outside, outside_s, corners, front_.stats().flat_hexes, front_.stats().relaxed);
+}
+
+size_t Weaver::front_corners_outside() const {
+  size_t n = 0;
+  for (uint32_t q = 0; q < front_.num_quad_slots(); ++q) {
+    if (!front_.quad_alive(q)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const NodeId v = front_.quad(q).n[i];
+      // Input nodes lie on the surface, where the test may go either way: not counted.
+      if (front_.node_dart(v) == 4 * q + uint32_t(i) && v.idx() >= m_.xyz.size())
+        n += !inside_test_.inside(front_.xyz(v));
+    }
+  }
+  return n;
 }
 
 Status Weaver::stuck_failure(uint32_t c) {
@@ -1768,6 +1791,16 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   // fill then runs no search): on bentrod_coarse (306 quads) the checks gave 18 wedges instead
   // of 12 at 2.3x the CPU.
   const bool measure_flat = tu.fill_search && comp.count > kFillMaxFront;
+  // WeaveOptions::inside_checks: the same volume measured from the fill way's first placement,
+  // outside placements priced too. The trace counts the front's corners outside the surface.
+  const bool inside_checks = measure_flat && opt_.inside_checks;
+  if (inside_checks || knobs().trace)
+    STC_TRY(inside_test_.build(m_, info_.comp_quads.data() + comp.first, comp.count, d_));
+  if (inside_checks) {
+    front_.set_inside(&inside_test_);
+    front_.set_geometry_checks(true);
+    new_epoch();
+  }
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
@@ -1821,6 +1854,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       filling = true;
       rep_.fill_front = front_.num_front_quads();
       rep_.fill_step = steps_;
+      rep_.fill_hexes = out_.hex_nodes.size() - hexes0;
+      rep_.fill_outside = inside_checks ? front_corners_outside() : 0;
       if (knobs().trace)
         fprintf(stderr, "volume %u filled at %zu hexes, front %zu: search\n", c + 1,
                 out_.hex_nodes.size() - hexes0, front_.num_front_quads());
@@ -1923,6 +1958,16 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       for (int k = 1; k < kOpKinds; ++k)
         if (front_.stats().by_kind[k]) fprintf(stderr, " %s %u", op_name(OpKind(k)), front_.stats().by_kind[k]);
       trace_geometry(c);
+      if (fill_way_) {
+        uint32_t nc = 0;
+        STC_TRY(label_components(&nc));
+        uint32_t sz[8] = {};
+        for (uint32_t q = 0; q < front_.num_quad_slots(); ++q)
+          if (comp_label_[q] != kNone && comp_label_[q] < 8) sz[comp_label_[q]]++;
+        fprintf(stderr, "  components %u:", nc);
+        for (uint32_t k = 0; k < nc && k < 8; ++k) fprintf(stderr, " %u", sz[k]);
+        fprintf(stderr, "\n");
+      }
     }
     STC_TRY(refresh_touched());
   }

@@ -78,6 +78,18 @@ struct WeaveOptions {
   // fill's searches on that front do not close it either, and `stc weave bentrod_fine` then
   // fails after 7.8 CPU minutes (125859 operations, 1026 front quads left) instead of 5 s.
   bool flat_checks = false;
+  // The fill way on such a volume measures every placement from its start and also prices as
+  // flat a placement whose new corners lie outside the volume's input surface (OpEffect::outside,
+  // geom::InsideTest: ray parity over the quads' triangles). Measured on bentrod_fine: without
+  // it the three ways' fronts leave the volume early (way 0: 270 interior front corners outside
+  // the surface at 3540 hexes, 45% of the volume; 2216 at 8893) and the fill way's stays above
+  // 2500 quads; with it none is outside until the fill, and the front shrinks from 2780 quads
+  // to 1022 at the fill (3810 hexes, WeaveReport::fill_outside 0). The fill's searches then
+  // shrink it to 548 in 22 searches (11-30 s each, wall, loaded machine; 1022, 804, 740, ...,
+  // 576 three times, ... 550 four times, 548), stopped there at 3 CPU minutes; without the
+  // searches the greedy goes down to 720 quads (850 with Front::relax every 64 operations), in
+  // one component, and grows again. Off by default: it closes nothing either.
+  bool inside_checks = false;
   // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
   // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
   // 4144 quads instead of reaching the fill (every 16 in all ways: 20x the CPU, no closing).
@@ -137,6 +149,8 @@ struct WeaveReport {
   // Front quads and operations so far (steps) when the fill way last reached its fill (its
   // searches start there; kFillMaxFront bounds the front), 0 when it did not.
   size_t fill_front = 0, fill_step = 0;
+  // The way's hexes at that point, and (with inside_checks) its front nodes outside the surface.
+  size_t fill_hexes = 0, fill_outside = 0;
   size_t fold_refusals = 0;  // queued operations avoid_folds refused
   double seconds = 0;
   Vec<WedgeRecord> wedge_records;  // hex ids are final (in `out`)
