@@ -823,6 +823,9 @@ class Weaver {
   SurfaceInfo info_;
   Front front_;
   geom::InsideTest inside_test_;  // the volume's surface, for the fill way's geometry checks
+  // STC_WEAVE_TRACE: per way, new nodes made and made outside the surface, per operation kind,
+  // and the way's hexes when the first was.
+  size_t trace_made_[kOpKinds] = {}, trace_out_[kOpKinds] = {}, trace_first_out_ = 0;
   BucketQueue queue_;
   // Nodes of the surface and of the volumes kept so far (the next volume's first new node):
   // front_ keeps their merges and positions from one volume to the next (Front::init).
@@ -1796,6 +1799,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   const bool inside_checks = measure_flat && opt_.inside_checks;
   if (inside_checks || knobs().trace)
     STC_TRY(inside_test_.build(m_, info_.comp_quads.data() + comp.first, comp.count, d_));
+  if (knobs().trace) {
+    for (int k = 0; k < kOpKinds; ++k) trace_made_[k] = trace_out_[k] = 0;
+    trace_first_out_ = 0;
+  }
   if (inside_checks) {
     front_.set_inside(&inside_test_);
     front_.set_geometry_checks(true);
@@ -1937,7 +1944,18 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       op = best.op;
     }
     const uint32_t hex_before = front_.next_hex();
+    const size_t nodes_before = front_.num_nodes();
     STC_TRY(step(op));
+    if (knobs().trace && !inside_test_.empty()) {
+      // Where the front leaves the volume: new nodes outside the surface, per operation kind.
+      uint32_t out = 0;
+      for (size_t v = nodes_before; v < front_.num_nodes(); ++v)
+        out += !inside_test_.inside(front_.xyz(NodeId(uint32_t(v))));
+      trace_made_[int(op.kind)] += front_.num_nodes() - nodes_before;
+      trace_out_[int(op.kind)] += out;
+      if (out && !trace_first_out_)
+        trace_first_out_ = out_.hex_nodes.size() - hexes0;
+    }
     // The fill way, once it placed a flat hex: placements are measured (flat ones are not
     // ideal), and the front's positions relaxed if asked (Front::relax: its moves are in
     // touched(), re-evaluated below).
@@ -1958,6 +1976,10 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       for (int k = 1; k < kOpKinds; ++k)
         if (front_.stats().by_kind[k]) fprintf(stderr, " %s %u", op_name(OpKind(k)), front_.stats().by_kind[k]);
       trace_geometry(c);
+      fprintf(stderr, "  new nodes outside (made) by kind, first at %zu hexes:", trace_first_out_);
+      for (int k = 1; k < kOpKinds; ++k)
+        if (trace_made_[k]) fprintf(stderr, " %s %zu (%zu)", op_name(OpKind(k)), trace_out_[k], trace_made_[k]);
+      fprintf(stderr, "\n");
       if (fill_way_) {
         uint32_t nc = 0;
         STC_TRY(label_components(&nc));
