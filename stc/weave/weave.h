@@ -88,7 +88,11 @@ struct WeaveOptions {
   // shrink it to 548 in 22 searches (11-30 s each, wall, loaded machine; 1022, 804, 740, ...,
   // 576 three times, ... 550 four times, 548), stopped there at 3 CPU minutes; without the
   // searches the greedy goes down to 720 quads (850 with Front::relax every 64 operations), in
-  // one component, and grows again. Off by default: it closes nothing either.
+  // one component, and grows again. Tried (not kept): no growing placement once the hexes hold
+  // 0.9 of the volume (from 3395 hexes, front 1786): the greedy shrinks the front to 193 quads
+  // at 8176 hexes in 8 components, but leaves dead pairs (two quads on four nodes that may not
+  // be joined) from 566 quads on, so the fill's searches expand nothing and it ends stuck with
+  // 101 quads. Off by default: it closes nothing either.
   bool inside_checks = false;
   // From then on too, `relax_passes` sweeps of Front::relax every `relax_every` operations
   // (0: never). Off: on bentrod_fine, every 64 operations, the fill way's front grew back to
