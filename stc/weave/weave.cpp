@@ -80,6 +80,10 @@ int base_rank(OpKind k) {
 // Price of a placement flat or inverted at the front's positions (OpEffect::flat, measured by
 // the fill way once it placed one): such a placement is never ideal.
 constexpr int kFlatPrice = 8;
+// The same for a placement whose new corners lie outside the volume's input surface
+// (OpEffect::outside, WeaveOptions::inside_checks). 40 instead gave no smaller front on
+// bentrod_fine (the greedy past the fill, no search: 924-1064 quads against 850-1026).
+constexpr int kOutsidePrice = 8;
 
 // Lower is better. An operation is ideal when every edge it finishes gets its target degree,
 // no edge is pushed past its target, and a join's merged nodes lie close together.
@@ -89,7 +93,7 @@ int score_of(OpKind k, const OpEffect& fx, int w_irr) {
   int s = base_rank(k) + 4 * fx.degree_error + w_irr * fx.irregular + 2 * fx.overshoot;
   if (k == OpKind::glue && fx.merges > 0 && fx.geometry > 1.5)
     s += 2 + static_cast<int>(fx.geometry > 8 ? 8 : fx.geometry);
-  s += kFlatPrice * fx.flat;
+  s += kFlatPrice * fx.flat + kOutsidePrice * fx.outside;
   return s < kBuckets - 1 ? s : kBuckets - 1;
 }
 
@@ -761,7 +765,7 @@ class Weaver {
  public:
   Weaver(const Mesh& m, const WeaveOptions& o, Stc& out, WeaveReport& rep, Diag& d)
       : m_(m), opt_(o), out_(out), rep_(rep), d_(d), alloc_(out.alloc()), info_(alloc_),
-        front_(alloc_), queue_(alloc_), scratch_(alloc_),
+        front_(alloc_), inside_test_(alloc_), queue_(alloc_), scratch_(alloc_),
         search_(alloc_), plan_(alloc_), est_(alloc_), trial_front_(alloc_),
         trial_raw_(alloc_), trial_(alloc_), trial_map_(alloc_), trial_qmap_(alloc_),
         rated_(alloc_), first_plan_(alloc_), comp_label_(alloc_), comp_queue_(alloc_),
@@ -782,6 +786,8 @@ class Weaver {
   Status progress(bool force);
   Status stuck_failure(uint32_t c);
   void trace_geometry(uint32_t c) const;
+  // The front's nodes (each once; input nodes not counted) outside inside_test_'s surface.
+  size_t front_corners_outside() const;
   double hex_signed_volume(uint32_t h) const;
   double hex_volume() const;
   Status search_close(bool wedges, bool* found, bool lazy = false);
@@ -836,6 +842,10 @@ class Weaver {
   Alloc& alloc_;
   SurfaceInfo info_;
   Front front_;
+  geom::InsideTest inside_test_;  // the volume's surface, for the fill way's geometry checks
+  // STC_WEAVE_TRACE: per way, new nodes made and made outside the surface, per operation kind,
+  // and the way's hexes when the first was.
+  size_t trace_made_[kOpKinds] = {}, trace_out_[kOpKinds] = {}, trace_first_out_ = 0;
   BucketQueue queue_;
   // Nodes of the surface and of the volumes kept so far (the next volume's first new node):
   // front_ keeps their merges and positions from one volume to the next (Front::init).
@@ -1097,7 +1107,7 @@ void Weaver::trace_front() const {
 void Weaver::trace_geometry(uint32_t c) const {
   const SurfaceComponent& comp = info_.comps[c];
   double vol = 0;
-  size_t flat = 0, outside = 0, corners = 0;
+  size_t flat = 0, outside = 0, corners = 0, outside_s = 0;
   for (uint32_t h = front_.first_hex(); h < out_.hex_nodes.size(); ++h) {
     const double v = hex_signed_volume(h);
     vol += v;
@@ -1109,10 +1119,26 @@ void Weaver::trace_geometry(uint32_t c) const {
       const Vec3 a = front_.xyz(front_.quad(q).n[i]);
       outside += a.x < comp.lo.x || a.y < comp.lo.y || a.z < comp.lo.z || a.x > comp.hi.x ||
                  a.y > comp.hi.y || a.z > comp.hi.z;
+      if (!inside_test_.empty() && front_.quad(q).n[i].idx() >= m_.xyz.size())
+        outside_s += !inside_test_.inside(a);
     }
   }
-  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu of %zu; placed flat %u, relax moves %u\n",
-          vol, comp.volume, flat, outside, corners, front_.stats().flat_hexes, front_.stats().relaxed);
+  fprintf(stderr, "; hex volume %.3g of %.3g (%zu not positive), front corners outside the box %zu (surface %zu) of %zu; placed flat %u, relax moves %u\n",
+          vol, comp.volume, flat, outside, outside_s, corners, front_.stats().flat_hexes, front_.stats().relaxed);
+}
+
+size_t Weaver::front_corners_outside() const {
+  size_t n = 0;
+  for (uint32_t q = 0; q < front_.num_quad_slots(); ++q) {
+    if (!front_.quad_alive(q)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const NodeId v = front_.quad(q).n[i];
+      // Input nodes lie on the surface, where the test may go either way: not counted.
+      if (front_.node_dart(v) == 4 * q + uint32_t(i) && v.idx() >= m_.xyz.size())
+        n += !inside_test_.inside(front_.xyz(v));
+    }
+  }
+  return n;
 }
 
 Status Weaver::stuck_failure(uint32_t c) {
@@ -1798,6 +1824,20 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
   // fill then runs no search): on bentrod_coarse (306 quads) the checks gave 18 wedges instead
   // of 12 at 2.3x the CPU.
   const bool measure_flat = tu.fill_search && comp.count > kFillMaxFront;
+  // WeaveOptions::inside_checks: the same volume measured from the fill way's first placement,
+  // outside placements priced too. The trace counts the front's corners outside the surface.
+  const bool inside_checks = measure_flat && opt_.inside_checks;
+  if (inside_checks || knobs().trace)
+    STC_TRY(inside_test_.build(m_, info_.comp_quads.data() + comp.first, comp.count, d_));
+  if (knobs().trace) {
+    for (int k = 0; k < kOpKinds; ++k) trace_made_[k] = trace_out_[k] = 0;
+    trace_first_out_ = 0;
+  }
+  if (inside_checks) {
+    front_.set_inside(&inside_test_);
+    front_.set_geometry_checks(true);
+    new_epoch();
+  }
   while (front_.num_front_quads() > 0) {
     if (steps_ > step_end)
       return d_.fail(Status::weave_failed,
@@ -1855,6 +1895,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       filling = true;
       rep_.fill_front = front_.num_front_quads();
       rep_.fill_step = steps_;
+      rep_.fill_hexes = out_.hex_nodes.size() - hexes0;
+      rep_.fill_outside = inside_checks ? front_corners_outside() : 0;
       if (knobs().trace)
         fprintf(stderr, "volume %u filled at %zu hexes, front %zu: search\n", c + 1,
                 out_.hex_nodes.size() - hexes0, front_.num_front_quads());
@@ -1936,7 +1978,18 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       op = best.op;
     }
     const uint32_t hex_before = front_.next_hex();
+    const size_t nodes_before = front_.num_nodes();
     STC_TRY(step(op));
+    if (knobs().trace && !inside_test_.empty()) {
+      // Where the front leaves the volume: new nodes outside the surface, per operation kind.
+      uint32_t out = 0;
+      for (size_t v = nodes_before; v < front_.num_nodes(); ++v)
+        out += !inside_test_.inside(front_.xyz(NodeId(uint32_t(v))));
+      trace_made_[int(op.kind)] += front_.num_nodes() - nodes_before;
+      trace_out_[int(op.kind)] += out;
+      if (out && !trace_first_out_)
+        trace_first_out_ = out_.hex_nodes.size() - hexes0;
+    }
     // The fill way, once it placed a flat hex: placements are measured (flat ones are not
     // ideal), and the front's positions relaxed if asked (Front::relax: its moves are in
     // touched(), re-evaluated below).
@@ -1957,6 +2010,20 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
       for (int k = 1; k < kOpKinds; ++k)
         if (front_.stats().by_kind[k]) fprintf(stderr, " %s %u", op_name(OpKind(k)), front_.stats().by_kind[k]);
       trace_geometry(c);
+      fprintf(stderr, "  new nodes outside (made) by kind, first at %zu hexes:", trace_first_out_);
+      for (int k = 1; k < kOpKinds; ++k)
+        if (trace_made_[k]) fprintf(stderr, " %s %zu (%zu)", op_name(OpKind(k)), trace_out_[k], trace_made_[k]);
+      fprintf(stderr, "\n");
+      if (fill_way_) {
+        uint32_t nc = 0;
+        STC_TRY(label_components(&nc));
+        uint32_t sz[8] = {};
+        for (uint32_t q = 0; q < front_.num_quad_slots(); ++q)
+          if (comp_label_[q] != kNone && comp_label_[q] < 8) sz[comp_label_[q]]++;
+        fprintf(stderr, "  components %u:", nc);
+        for (uint32_t k = 0; k < nc && k < 8; ++k) fprintf(stderr, " %u", sz[k]);
+        fprintf(stderr, "\n");
+      }
     }
     STC_TRY(refresh_touched());
   }
