@@ -249,11 +249,14 @@ __attribute__((always_inline)) inline void consider(const Front& f, OpKind k, ui
 
 // The best operation anchored at node v. Ideal-only evaluation tries only the configurations
 // that can be ideal (cheap: a few plans per vertex); the full one tries every kind at every
-// dart of the vertex.
-Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
-  Candidate best;
+// dart of the vertex. Written to `best` (reset first) rather than returned: the returned
+// 12 bytes were assembled on the stack from a byte and a word store and read back at once as
+// one quad word (a store-forwarding stall: 11.5% of evaluate's perf samples at 100^3 sat on its
+// epilogue; the weave proper took 0.98 of the time after, median of 6 alternated runs at 60^3).
+void evaluate(const Front& f, NodeId v, const EvalMode& m, Candidate& best) {
+  best = Candidate{};
   const uint32_t d0 = f.node_dart(v);
-  if (d0 == kNoDart) return best;
+  if (d0 == kNoDart) return;
   const bool io = m.ideal_only;
   // One walk around v (Front::valence's): the first 16 darts and the remaining hexes of their
   // edges, kept for the loop below.
@@ -318,7 +321,6 @@ Candidate evaluate(const Front& f, NodeId v, const EvalMode& m) {
       consider(f, OpKind::ring, dd, io, m, best);
     if (!io) consider(f, OpKind::pillow, dd, false, m, best);
   }
-  return best;
 }
 
 // ---- Look-ahead search on copies of a small stuck front -----------------------------------
@@ -998,7 +1000,8 @@ Status Weaver::refresh_touched() {
   for (NodeId v : scratch_) {
     if (evald_[v.idx()] == epoch_) continue;  // each node once per refresh
     evald_[v.idx()] = epoch_;
-    const Candidate c = evaluate(front_, v, queue_mode_);
+    Candidate c;
+    evaluate(front_, v, queue_mode_, c);
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
       return d_.fail(Status::out_of_memory, "out of memory");
   }
@@ -1797,7 +1800,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
         have = true;
         break;
       }
-      const Candidate cnd = evaluate(front_, NodeId(v), queue_mode_);
+      Candidate cnd;
+      evaluate(front_, NodeId(v), queue_mode_, cnd);
       if (v < evald_.size()) evald_[v] = epoch_;
       if (cnd.op.kind == OpKind::none) continue;
       if (cnd.op.kind == op.kind && cnd.op.dart == op.dart) {
@@ -1894,7 +1898,8 @@ Status Weaver::grow_volume(uint32_t c, const Tuning& tu, uint64_t step_end) {
           full.allow_growth = growth_ok;
           full.allow_wedges = opt_.allow_wedges;
           full.w_irr = queue_mode_.w_irr;
-          const Candidate cnd = evaluate(front_, u, full);
+          Candidate cnd;
+          evaluate(front_, u, full, cnd);
           if (cnd.score < best.score) best = cnd;
         }
       }
