@@ -974,32 +974,36 @@ bool Weaver::makes_fold(Op op) {
 // Re-evaluates the nodes an operation touched and their front neighbours.
 Status Weaver::refresh_touched() {
   Vec<NodeId>& t = front_.touched();
+  if (!queue_.grow(front_.num_nodes()) || !evald_.resize(front_.num_nodes(), 0))
+    return d_.fail(Status::out_of_memory, "out of memory");
+  // An epoch of its own: no node is marked yet, so each is evaluated once here (a node popped
+  // and evaluated since the front last changed is evaluated again at its next pop: the same
+  // candidate, as before). Nodes are marked as they are listed, each once, in the order of
+  // their first mention (the touched nodes, each followed by its front neighbours).
+  new_epoch();
   scratch_.clear();
+  const auto list = [&](NodeId v) {
+    if (evald_[v.idx()] == epoch_) return true;
+    evald_[v.idx()] = epoch_;
+    return scratch_.push_back(v);
+  };
   for (NodeId v : t) {
     const NodeId r = front_.find(v);
-    if (!scratch_.push_back(r)) return d_.fail(Status::out_of_memory, "out of memory");
+    if (!list(r)) return d_.fail(Status::out_of_memory, "out of memory");
     const uint32_t d0 = front_.node_dart(r);
     if (d0 == kNoDart) continue;
     uint32_t dd = d0;
     for (uint32_t n = 0; n < 64; ++n) {
       // The other end of dd's edge, from dd's own quad (the twin runs the reverse way,
       // Front::validate): not the twin's quad, a load more.
-      if (!scratch_.push_back(front_.dart_node((dd & ~3u) | ((dd + 1) & 3))))
+      if (!list(front_.dart_node((dd & ~3u) | ((dd + 1) & 3))))
         return d_.fail(Status::out_of_memory, "out of memory");
       dd = front_.rotate(dd);
       if (dd == d0) break;
     }
   }
   t.clear();
-  if (!queue_.grow(front_.num_nodes()) || !evald_.resize(front_.num_nodes(), 0))
-    return d_.fail(Status::out_of_memory, "out of memory");
-  // An epoch of its own: no node is marked yet, so each is evaluated once here (a node popped
-  // and evaluated since the front last changed is evaluated again at its next pop: the same
-  // candidate, as before).
-  new_epoch();
   for (NodeId v : scratch_) {
-    if (evald_[v.idx()] == epoch_) continue;  // each node once per refresh
-    evald_[v.idx()] = epoch_;
     Candidate c;
     evaluate(front_, v, queue_mode_, c);
     if (!queue_.set(v.idx(), c.op.kind == OpKind::none ? -1 : c.score, c.op))
