@@ -1089,6 +1089,9 @@ struct PillowTrial {
   size_t inverted_without = 0, inverted_with[4] = {};
   double min_without = 0, min_with[4] = {};
   double seconds = 0;
+  // boundary_pillow returned with m = mesh_from_stc(s) and s unchanged (no trial needed): the
+  // caller need not build m again.
+  bool mesh_is_current = false;
 };
 
 // The boundary mesh of m: its nodes and the STC's boundary quads, as stc_write_boundary_obj
@@ -1115,9 +1118,10 @@ Status boundary_pillow(stc::Stc& s, const stc::Mesh* input, const stc::geom::Bou
   STC_TRY(stc::geom::boundary_shape(s, 0.2, t.shape, d));
   if (always) return stc::geom::pillow_boundary(s, po, wo, t.pillow, d);
   STC_TRY(mesh_from_stc(s, m, d));
-  stc::geom::QualityStats q;
-  stc::geom::mesh_quality(m, q);
-  if (t.shape.fixed_bad == 0 && q.inverted == 0) return Status::ok;
+  if (t.shape.fixed_bad == 0 && !stc::geom::has_inverted_hex(m)) {
+    t.mesh_is_current = true;
+    return Status::ok;
+  }
   const double t0 = stc::wall_seconds();
   stc::geom::SmoothOptions so;
   so.laplacian_iterations = 20;  // stc_smooth's defaults
@@ -1392,7 +1396,7 @@ stc_status stc_weave(stc_context* ctx, const stc_weave_options* options, stc_wea
                          o.boundary_pillow == STC_PILLOW_ALWAYS, bridge.limit, *m, pt, memo,
                          ctx->alloc, ctx->diag);
   }
-  if (st == Status::ok) st = mesh_from_stc(*woven, *m, ctx->diag);
+  if (st == Status::ok && !pt.mesh_is_current) st = mesh_from_stc(*woven, *m, ctx->diag);
   if (st != Status::ok) {
     fill_weave_report(out, stage, wr, rr, pt, nullptr, nullptr);
     give_weave_report(report, out);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "stc/geom/quality.h"
 
@@ -150,4 +151,42 @@ TEST_CASE("mesh_quality and hex_scaled_jacobians agree on a two-hex mesh") {
   CHECK(s1.mean == s2.mean);
   CHECK(s2.worst_hex == 0);
   CHECK(s2.inverted == 0);
+}
+
+TEST_CASE("has_inverted_hex says whether mesh_quality counts an inverted hex, at every scale") {
+  // One hex per mesh, of the shapes above and the unit cube scaled so that the frames leave
+  // has_inverted_hex's fast range (tiny triple products, huge or tiny edges) on both sides.
+  struct Shape {
+    double scale;
+    int kind;  // 0 sheared cube, 1 mirrored, 2 collapsed edge, 3 flat, 4 one NaN corner
+  };
+  const Shape shapes[] = {{1, 0},     {1e-20, 0}, {1e-95, 0},  {1e95, 0}, {1e200, 0},
+                          {1, 1},     {1e-95, 1}, {1e95, 1},   {1, 2},    {1e-95, 2},
+                          {1, 3},     {1e95, 3},  {1, 4},      {1e-20, 4}};
+  int inverted = 0;
+  for (const Shape& sh : shapes) {
+    Vec3 p[8];
+    cube(p, sh.scale, sh.scale, sh.kind == 3 ? 0.0 : sh.scale, 0.5 * sh.scale);
+    if (sh.kind == 1)
+      for (int i = 0; i < 4; ++i) std::swap(p[i], p[i + 4]);
+    if (sh.kind == 2) p[5] = p[1];
+    if (sh.kind == 4) p[6].x = NAN;
+    Mesh m;
+    for (int i = 0; i < 8; ++i) REQUIRE(m.xyz.push_back(p[i]));
+    Hex8 a;
+    for (int i = 0; i < 8; ++i) a.n[i] = NodeId(i);
+    REQUIRE(m.hexes.push_back(a));
+    QualityStats s;
+    mesh_quality(m, s);
+    CAPTURE(sh.scale);
+    CAPTURE(sh.kind);
+    CHECK(has_inverted_hex(m) == (s.inverted > 0));
+    inverted += s.inverted > 0;
+  }
+  // Mirrored, collapsed, flat and NaN-cornered (a NaN edge length scores -1) at every scale;
+  // sheared ones are not, nor the one at 1e200, whose corners are all NaN (infinite lengths and
+  // triple products), which the fmin over the corners leaves at +infinity.
+  CHECK(inverted == 9);
+  Mesh none;
+  CHECK(!has_inverted_hex(none));
 }

@@ -153,5 +153,41 @@ void mesh_quality(const Mesh& m, QualityStats& s) {
   if (s.count) s.mean = sum / static_cast<double>(s.count);
 }
 
+namespace {
+
+// Whether corner c's scaled Jacobian is <= 0 (NaN is not). Its square roots and division are
+// skipped when the frame is well inside the range of doubles: squared edge lengths in
+// [1e-180, 1e180] put the product of the lengths in [1e-270, 1e270], and a triple product of
+// at least 1e-30 divided by it is positive (nothing overflows or underflows). Otherwise the
+// value itself decides.
+inline bool corner_not_positive(const Vec3 p[8], int c) {
+  const Frame f = corner_frame(p, c);
+  const double det = triple(f);
+  if (det >= 1e-30) {
+    bool in_range = true;
+    for (int i = 0; i < 3; ++i) {
+      const double* v = f.e[i];
+      const double l2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+      in_range = in_range && l2 >= 1e-180 && l2 <= 1e180;
+    }
+    if (in_range) return false;
+  }
+  return corner_scaled_jacobian(p, c) <= 0;
+}
+
+}  // namespace
+
+// mesh_quality counts hex h when !(hex_scaled_jacobian > 0): its fmin over the corners ignores
+// NaN corners (all NaN gives +infinity), so a hex counts exactly when a corner is <= 0.
+bool has_inverted_hex(const Mesh& m) {
+  Vec3 p[8];
+  for (HexId h : m.hexes.ids()) {
+    hex_points(m, h, p);
+    for (int c = 0; c < 8; ++c)
+      if (corner_not_positive(p, c)) return true;
+  }
+  return false;
+}
+
 }  // namespace geom
 }  // namespace stc

@@ -55,6 +55,9 @@ void quality_stats(const double* sj, size_t n, QualityStats& s);
 Status hex_scaled_jacobians(const Mesh& m, Vec<double>& out, Diag& d);
 // Statistics of the scaled Jacobian of all hexes, without allocating.
 void mesh_quality(const Mesh& m, QualityStats& s);
+// Whether mesh_quality would count an inverted hex (scaled Jacobian <= 0), stopping at the
+// first: the weave's test of whether the boundary pillow is needed.
+bool has_inverted_hex(const Mesh& m);
 
 }  // namespace geom
 }  // namespace stc
