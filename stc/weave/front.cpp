@@ -389,7 +389,7 @@ constexpr HexShape shape_of(OpKind k) {
 // irregular edge either) the edges are scored first and the placement is given up (false) as
 // soon as it cannot be exact: whether an inexact placement is valid is not needed then, and
 // an exact one passes every check as in the plain order.
-bool Front::effect_of_hex(OpKind kind, HexPlan& hp, OpEffect& fx, int exact) const {
+bool Front::effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const {
   switch (kind) {
     case OpKind::cross: return effect_of_shape<int(OpKind::cross)>(hp, fx, exact);
     case OpKind::blind: return effect_of_shape<int(OpKind::blind)>(hp, fx, exact);
@@ -403,7 +403,7 @@ bool Front::effect_of_hex(OpKind kind, HexPlan& hp, OpEffect& fx, int exact) con
 }
 
 template <int K>
-bool Front::effect_of_shape(HexPlan& hp, OpEffect& fx, int exact) const {
+bool Front::effect_of_shape(const HexPlan& hp, OpEffect& fx, int exact) const {
   // plan_hex, the only caller, lays out exactly its kind's pattern (covered faces, new corners).
   static constexpr HexShape sh = shape_of(OpKind(K));
   fx.front_change = static_cast<int16_t>(6 - 2 * int(sh.ncover));
@@ -446,7 +446,7 @@ bool Front::effect_of_shape(HexPlan& hp, OpEffect& fx, int exact) const {
   if (!exact && !corners_and_covers()) return true;
   // The record of an edge on a covered face is its quad's cached one (the quad's corners are
   // the face's corners): no edge list walk for the edges that stay or leave the front.
-  uint32_t* rec = hp.rec;
+  uint32_t rec[12];
   #pragma GCC unroll 16
   for (int e = 0; e < 12; ++e) rec[e] = kNone;
   #pragma GCC unroll 16
@@ -1166,8 +1166,8 @@ Status Front::free_quad(uint32_t q, Diag& d) {
   return Status::ok;
 }
 
-Status Front::add_edge_hex(NodeId u, NodeId v, Diag& d, uint32_t* rec) {
-  FrontEdgeId e = rec && *rec != kNone ? FrontEdgeId(*rec) : edge(u, v);
+Status Front::add_edge_hex(NodeId u, NodeId v, Diag& d) {
+  FrontEdgeId e = edge(u, v);
   if (!e.valid()) {
     FrontEdge r;
     r.n[0] = u;
@@ -1193,7 +1193,6 @@ Status Front::add_edge_hex(NodeId u, NodeId v, Diag& d, uint32_t* rec) {
     e = FrontEdgeId(id);
   }
   if (edges_[e].hexes < 0xffff) edges_[e].hexes++;
-  if (rec) *rec = e.idx();
   return Status::ok;
 }
 
@@ -1411,13 +1410,12 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
   for (int f = 0; f < 6; ++f)
     if (hp.cover[f] >= 0) STC_TRY(free_quad(uint32_t(hp.cover[f]), d));
   // New whiskers on the uncovered sides, oriented away from the void (reversed hex order).
-  uint32_t made[6], made_face[6];
+  uint32_t made[6];
   int nm = 0;
   for (int f = 0; f < 6; ++f) {
     if (hp.cover[f] >= 0) continue;
     uint32_t q;
     STC_TRY(new_quad(&q, d));
-    made_face[nm] = uint32_t(f);
     FrontQuad& fq = quads_[FrontQuadId(q)];
     const uint8_t* fc = hex::kFaceCorners[f];
     fq.n[0] = hp.c[fc[0]];
@@ -1450,16 +1448,8 @@ Status Front::commit_hex(const HexPlan& plan, OpKind kind, Stc* out, Diag& d) {
       quads_[FrontQuadId(t >> 2)].twin[t & 3] = qd(made[a], k);
     }
   }
-  // The records of the edges on covered faces are the plan's (effect_of_hex's mapping): only
-  // the others are looked up, or made.
-  uint32_t* rec = hp.rec;
-  for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hp.c[ec(e, 0)], hp.c[ec(e, 1)], d, &rec[e]));
-  // A new whisker on face f runs through the face's corners 0, 3, 2, 1: its dart k is face
-  // edge 3 - k (face edge i joins face corners i and i + 1), whose record rec now holds.
-  for (int a = 0; a < nm; ++a) {
-    FrontQuad& fq = quads_[FrontQuadId(made[a])];
-    for (int k = 0; k < 4; ++k) fq.edge[k] = rec[hex::kFaceEdges[made_face[a]][3 - k]];
-  }
+  for (int e = 0; e < 12; ++e) STC_TRY(add_edge_hex(hp.c[ec(e, 0)], hp.c[ec(e, 1)], d));
+  for (int a = 0; a < nm; ++a) set_dart_edges(made[a]);
   {
     Hex8 hx;
     for (int c = 0; c < 8; ++c) hx.n[c] = hp.c[c];

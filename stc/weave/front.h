@@ -314,10 +314,6 @@ class Front {
     int32_t cover[6];   // front quad covering each local face, or -1
     bool fresh[8];      // corner is a new node
     Vec3 pos[8];
-    // Set by effect_of_hex once it has mapped the covered faces: the record of each hex edge on
-    // a covered face (its quad's cached one), kNone for the others; commit_hex adds the hex to
-    // those records without looking them up.
-    uint32_t rec[12];
   };
   // A join of two whiskers and/or whiskers glued to themselves (wedges): the quads removed,
   // the dart pairs identified (rewired in order: the wedges' first, then the join's), and the
@@ -386,18 +382,16 @@ class Front {
   int folded_by_glue(uint32_t dart, uint32_t* wedge_darts, int cap) const;
   OpEffect plan_op_fold(Op op, FoldPlan& fp) const;
   bool is_wedge_hex(uint32_t h) const;
-  bool effect_of_hex(OpKind kind, HexPlan& hp, OpEffect& fx, int exact) const;
+  bool effect_of_hex(OpKind kind, const HexPlan& hp, OpEffect& fx, int exact) const;
   template <int K>
-  bool effect_of_shape(HexPlan& hp, OpEffect& fx, int exact) const;
+  bool effect_of_shape(const HexPlan& hp, OpEffect& fx, int exact) const;
   // except[a]: the hex a merge may fold (a wedge being formed), or kNoDart.
   Refusal check_merges(const NodeId* from, const NodeId* into, int n, const uint32_t* pd,
                        const uint32_t* qd, int nd, const uint32_t* except = nullptr) const;
   Status commit_hex(const HexPlan& hp, OpKind kind, Stc* out, Diag& d);
   Status commit_fold(const FoldPlan& fp, Stc* out, Diag& d);
   Status merge_node(NodeId from, NodeId into, Diag& d);
-  // One more hex at edge u-v (a new record when it has none). rec, when not null: the edge's
-  // record if known (kNone: looked up), set to it.
-  Status add_edge_hex(NodeId u, NodeId v, Diag& d, uint32_t* rec = nullptr);
+  Status add_edge_hex(NodeId u, NodeId v, Diag& d);
   Status new_node(const Vec3& p, NodeId* out, Diag& d);
   Status new_quad(uint32_t* out, Diag& d);
   Status free_quad(uint32_t q, Diag& d);
