@@ -584,7 +584,12 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
   o.overwrite = 1;
   s = stc_write_exodus(ctx, tmp_out, &o);
   o.overwrite = overwrite;
-  if (s != STC_OK) return weave_failed_after(ctx, json, in, "write", s, &wr);
+  if (s != STC_OK) { /* named as OUT: the temporary file is ours, not the user's */
+    char msg[9000];
+    snprintf(msg, sizeof msg, "%s: cannot be written (the mesh goes first to %s): %s", out,
+             tmp_out, stc_errmsg(ctx));
+    return weave_failed_msg(json, in, "write", s, msg, &wr);
+  }
   /* The boundary the mesh must have: the input, or the surface as wedge resolution left it
    * (written to a temporary file beside the output; --surface-out gets it at the end). */
   const char* check_surface = in;

@@ -34,6 +34,11 @@ if(TARGET stc_cli AND EXISTS /usr/bin/python3 AND EXISTS ${PROJECT_SOURCE_DIR}/.
   add_test(NAME cli_weave_limits_far
     COMMAND sh -c "rm -rf cli-lim && mkdir -p cli-lim && \"$1\" weave \"$2\" -o cli-lim/a.exo --json --surface-out cli-lim/a.obj > cli-lim/a.json && \"$1\" weave \"$2\" -o cli-lim/b.exo --json --surface-out cli-lim/b.obj --max-seconds 1000 --max-cpu-seconds 1000 > cli-lim/b.json && cmp cli-lim/a.exo cli-lim/b.exo && cmp cli-lim/a.obj cli-lim/b.obj && test \"$(ls cli-lim | tr '\\n' ' ')\" = 'a.exo a.json a.obj b.exo b.json b.obj ' && /usr/bin/python3 -c 'import json,sys\ndef strip(d):\n  return {k: strip(v) for k, v in d.items() if not k.endswith(\"seconds\") and k not in (\"output\", \"surface_out\")} if isinstance(d, dict) else d\na, b = (strip(json.load(open(f))) for f in sys.argv[1:3])\nassert a == b and a[\"status\"] == \"STC_OK\" and a[\"mesh_valid\"], (a, b)' cli-lim/a.json cli-lim/b.json"
             cli_weave_limits_far $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/../shared/surfaces/plantri/c3_F10_00001.obj)
+  # OUT in a directory that does not exist: STC_ERROR_IO at the write stage, the message naming
+  # OUT first (not only the temporary file it is written through), nothing created.
+  add_test(NAME cli_weave_out_missing_dir
+    COMMAND sh -c "rm -rf cli-nodir && if \"$1\" weave \"$2\" -o cli-nodir/sub/x.exo --json > cli-nodir.json 2> cli-nodir.err; then exit 1; fi; test ! -e cli-nodir && grep -q '^stc weave: STC_ERROR_IO: cli-nodir/sub/x.exo: cannot be written' cli-nodir.err && /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"status\"]==\"STC_ERROR_IO\" and d[\"stage\"]==\"write\" and d[\"message\"].startswith(\"cli-nodir/sub/x.exo: cannot be written\"), d' cli-nodir.json"
+            cli_weave_out_missing_dir $<TARGET_FILE:stc_cli> ${PROJECT_SOURCE_DIR}/examples/data/box_3x3x3.obj)
   # The validator's refusals in the JSON's resolution object: c3_F14_00008's one-at-a-time
   # resolution ends in a state the strict check refuses (one invalid finish); a knot search
   # path is kept.
