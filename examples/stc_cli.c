@@ -613,12 +613,9 @@ static int cmd_weave(stc_context* ctx, int argc, char** argv) {
     remove(tmp_out);
     return weave_failed_after(ctx, json, in, "check", s, &wr);
   }
-  {
-    char what[64];
-    if (limit_passed(&lim, what, sizeof what)) {
-      remove(tmp_out);
-      return weave_limit_check(&lim, json, in, "check", "in the final check", &wr);
-    }
+  if ((rc = weave_limit_check(&lim, json, in, "check", "in the final check", &wr))) {
+    remove(tmp_out);
+    return rc;
   }
   if (surface_out) {
     s = stc_write_boundary_obj(ctx, surface_out, overwrite);
