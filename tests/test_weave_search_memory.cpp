@@ -52,6 +52,15 @@ Woven woven(stc_context* ctx) {
   return w;
 }
 
+// c3_F14_00023, whose weave runs the search; empty (and a message) when the shared surfaces
+// are not there.
+std::string searched_surface() {
+  const std::string path = std::string(STC_SHARED_DIR) + "/surfaces/plantri/c3_F14_00023.obj";
+  if (access(path.c_str(), R_OK) == 0) return path;
+  MESSAGE("skipped: " << path << " is not there");
+  return std::string();
+}
+
 // The weave's options here: every step validated, the pillow off (the cases are about the
 // weave's searches, and the pillow trials would multiply the cost of each run).
 stc_weave_options options() {
@@ -65,11 +74,8 @@ stc_weave_options options() {
 
 TEST_CASE("weave search memory: a host allocator failing at any allocation of a searched weave is OUT_OF_MEMORY or the same STC") {
   // c3_F14_00023: 14 quads closed by the search from the surface into 3 hexes, no wedge.
-  const std::string path = std::string(STC_SHARED_DIR) + "/surfaces/plantri/c3_F14_00023.obj";
-  if (access(path.c_str(), R_OK) != 0) {
-    MESSAGE("skipped: " << path << " is not there");
-    return;
-  }
+  const std::string path = searched_surface();
+  if (path.empty()) return;
   const stc_weave_options o = options();
   Heap probe;
   stc_context* ctx = heap_context(&probe, 0);
@@ -117,11 +123,8 @@ TEST_CASE("weave search memory: a host allocator failing at any allocation of a 
 }
 
 TEST_CASE("weave search memory: a context byte limit anywhere below the searched weave's peak is LIMIT_EXCEEDED or the same STC") {
-  const std::string path = std::string(STC_SHARED_DIR) + "/surfaces/plantri/c3_F14_00023.obj";
-  if (access(path.c_str(), R_OK) != 0) {
-    MESSAGE("skipped: " << path << " is not there");
-    return;
-  }
+  const std::string path = searched_surface();
+  if (path.empty()) return;
   const stc_weave_options o = options();
   // The peak under a limit with room to spare (a byte limit turns off the front's reservations
   // from the volume's estimate, as in the limited runs below).

@@ -41,12 +41,10 @@ void check_surface_kept(const Stc& s, const StcSnapshot& before) {
     }
 }
 
-}  // namespace
-
-TEST_CASE("reweave_cavity: two wedges of a collapsed interior face in the 4x4x4 box") {
-  Stc s;
+// The 4x4x4 box with the face above hex (1,1,1) collapsed, the collapse's every step
+// validated: two wedges at the collapsed interior face.
+void box_with_two_wedges(Stc& s, Diag& d) {
   build_box(s);
-  Diag d;
   WedgeOptions o;
   StepValidator v;
   o.on_step = &StepValidator::on_step;
@@ -55,6 +53,14 @@ TEST_CASE("reweave_cavity: two wedges of a collapsed interior face in the 4x4x4 
   REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 1)), 5), 0, o, st, d));
   REQUIRE(v.errors.empty());
   REQUIRE(count_wedge_hexes(s) == 2);
+}
+
+}  // namespace
+
+TEST_CASE("reweave_cavity: two wedges of a collapsed interior face in the 4x4x4 box") {
+  Stc s;
+  Diag d;
+  box_with_two_wedges(s, d);
   REQUIRE_OK(check_wedge_state(s, d));
   StcSnapshot before;
   REQUIRE_OK(before.save(s, d));
@@ -101,15 +107,8 @@ TEST_CASE("reweave_cavity: CavityOptions::total is a deadline: one passed before
   for (int cpu = 0; cpu < 2; ++cpu) {
     CAPTURE(cpu);
     Stc s;
-    build_box(s);
     Diag d;
-    WedgeOptions o;
-    StepValidator v;
-    o.on_step = &StepValidator::on_step;
-    o.user = &v;
-    WedgeStep st;
-    REQUIRE_OK(collapse_face(s, half_face(HexId(box_hex(1, 1, 1)), 5), 0, o, st, d));
-    REQUIRE(v.errors.empty());
+    box_with_two_wedges(s, d);
     StcSnapshot before;
     REQUIRE_OK(before.save(s, d));
     const uint32_t hexes = count_live_hexes(s);
